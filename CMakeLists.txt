@@ -32,6 +32,14 @@ pkg_check_modules(FFTW3 REQUIRED IMPORTED_TARGET fftw3)
 # configure time rather than half-way through a later build.
 find_package(Ceres 2.1 REQUIRED)
 find_package(NLopt 2.7 REQUIRED)
+# Gmsh (libgmsh-dev) ships no CMake package: an imported target from its header and library.
+find_path(GMSH_INCLUDE_DIR gmsh.h REQUIRED)
+find_library(GMSH_LIBRARY gmsh REQUIRED)
+add_library(panto_gmsh INTERFACE IMPORTED)
+target_include_directories(panto_gmsh INTERFACE ${GMSH_INCLUDE_DIR})
+target_link_libraries(panto_gmsh INTERFACE ${GMSH_LIBRARY})
+# The flow solver's loops run on OpenMP threads.
+find_package(OpenMP REQUIRED COMPONENTS CXX)
 
 # Warnings for our own targets only.
 add_library(panto_warnings INTERFACE)

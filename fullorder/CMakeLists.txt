@@ -1,6 +1,6 @@
 # panto::fullorder — the full-order models, one folder each, in one library:
 #   multibody/ (pantograph, base excitation), catenary/ (eq. 2), aero/ (load models),
-#   tunnel/ (inflow), vehicle/ (track irregularity, car body -> roof motion), coupling/ (cases, passage driver, run directory).
+#   tunnel/ (inflow), flow/ (2D Navier-Stokes finite volumes, Gmsh meshes), vehicle/ (track irregularity, car body -> roof motion), coupling/ (cases, passage driver, run directory).
 add_library(panto_fullorder
   catenary/src/catenary.cc
   multibody/src/pantograph_options.cc
@@ -17,14 +17,20 @@ add_library(panto_fullorder
   coupling/src/case.cc
   coupling/src/passage.cc
   coupling/src/run.cc
-  coupling/src/tunnel_run.cc)
+  coupling/src/tunnel_run.cc
+  flow/src/gas.cc
+  flow/src/mesh.cc
+  flow/src/gmsh_mesh.cc
+  flow/src/flow_solver.cc)
 add_library(panto::fullorder ALIAS panto_fullorder)
 set_target_properties(panto_fullorder PROPERTIES EXPORT_NAME fullorder OUTPUT_NAME panto_fullorder)
-foreach(part catenary multibody aero tunnel vehicle coupling)
+foreach(part catenary multibody aero tunnel vehicle coupling flow)
   target_include_directories(panto_fullorder PUBLIC
     $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/${part}/include>)
   install(DIRECTORY ${part}/include/ DESTINATION ${CMAKE_INSTALL_INCLUDEDIR})
 endforeach()
 target_include_directories(panto_fullorder PUBLIC $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
-target_link_libraries(panto_fullorder PUBLIC panto::core PRIVATE $<BUILD_INTERFACE:panto_warnings> PkgConfig::FFTW3)
+target_link_libraries(panto_fullorder PUBLIC panto::core OpenMP::OpenMP_CXX
+                      PRIVATE $<BUILD_INTERFACE:panto_warnings> PkgConfig::FFTW3
+                              $<BUILD_INTERFACE:panto_gmsh> ${GMSH_LIBRARY})
 install(TARGETS panto_fullorder EXPORT pantoTargets)

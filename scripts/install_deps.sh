@@ -14,6 +14,7 @@ packages=(
   libcli11-dev         # command line
   nlohmann-json3-dev   # summary.json
   libhdf5-dev          # snapshots (C and C++ bindings)
+  libgmsh-dev          # meshes for the 2D flow solver (generation and .msh files)
   libfftw3-dev         # Welch power spectral densities
   libgtest-dev libgmock-dev
   libbenchmark-dev     # bench/

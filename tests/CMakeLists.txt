@@ -52,3 +52,8 @@ add_test(NAME cli.run_examples
          COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli/test_run_examples.sh $<TARGET_FILE:panto>
                  ${PROJECT_SOURCE_DIR})
 set_tests_properties(cli.run_examples PROPERTIES LABELS cli)
+
+panto_gtest(flow_tests
+  flow/test_flow_mesh.cc
+  flow/test_flow_basic.cc
+  flow/test_scratch.cc)

@@ -42,6 +42,8 @@ const char* ToString(KeyKind kind) {
       return "choice";
     case KeyKind::kRealList:
       return "list of reals";
+    case KeyKind::kStringList:
+      return "list of strings";
   }
   return "?";
 }
@@ -230,6 +232,32 @@ void KeySchema::RealList(const std::string& name, std::vector<double>* field,
           const double value = ToReal(node[i], where, element);
           CheckRange(value, element_range, where, element);
           values.push_back(value);
+        }
+        *field = std::move(values);
+      },
+      text);
+}
+
+void KeySchema::StringList(const std::string& name, std::vector<std::string>* field,
+                           const std::string& doc) {
+  auto text = [field] {
+    std::string s = "[";
+    for (size_t i = 0; i < field->size(); ++i) s += (i ? ", " : "") + (*field)[i];
+    return s + "]";
+  };
+  KeyInfo info{name, KeyKind::kStringList, "-", text(), "names", doc};
+  Add(
+      std::move(info),
+      [field, name](const YAML::Node& node, const std::string& where, const ValueOrigin&) {
+        if (!node.IsSequence())
+          throw Error(where + name + " = " + detail::ScalarText(node) +
+                      ": expected a list such as [inlet, outlet]");
+        std::vector<std::string> values;
+        for (size_t i = 0; i < node.size(); ++i) {
+          if (!node[i].IsScalar() || node[i].Scalar().empty())
+            throw Error(where + name + "[" + std::to_string(i) + "] = " +
+                        detail::ScalarText(node[i]) + ": expected a name");
+          values.push_back(node[i].Scalar());
         }
         *field = std::move(values);
       },

@@ -81,6 +81,12 @@ class Hdf5Writer {
   // A row-major matrix `rows` x `cols`.
   void WriteMatrix(const std::string& dataset, const std::vector<double>& values, size_t rows,
                    size_t cols);
+  // A row-major matrix of integers (mesh connectivity).
+  void WriteIntMatrix(const std::string& dataset, const std::vector<int>& values, size_t rows,
+                      size_t cols);
+  // Single precision, for bulky fields where 7 digits are plenty.
+  void WriteFloatMatrix(const std::string& dataset, const std::vector<float>& values, size_t rows,
+                        size_t cols);
   void WriteString(const std::string& dataset, const std::string& text);
   void WriteAttribute(const std::string& object, const std::string& name, double value);
   void WriteAttribute(const std::string& object, const std::string& name, const std::string& value);

@@ -55,7 +55,7 @@ const std::string& NameOf(const EnumNames<Enum>& names, Enum value) {
   return unknown;
 }
 
-enum class KeyKind { kReal, kInteger, kBool, kString, kPath, kChoice, kRealList };
+enum class KeyKind { kReal, kInteger, kBool, kString, kPath, kChoice, kRealList, kStringList };
 const char* ToString(KeyKind kind);
 
 // What a key is, for the reference page and the effective-parameter printout.
@@ -92,6 +92,9 @@ class KeySchema {
   // A list of reals, each element in `element_range`; the list must not be empty.
   void RealList(const std::string& name, std::vector<double>* field, const std::string& unit,
                 Range element_range, const std::string& doc);
+  // A list of strings (names of mesh groups, say); the list may be empty.
+  void StringList(const std::string& name, std::vector<std::string>* field,
+                  const std::string& doc);
 
   // An enumerated key, stored as an enum; `table` maps each value to its spelling in files.
   template <class Enum>

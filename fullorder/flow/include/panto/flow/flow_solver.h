@@ -1,0 +1,172 @@
+// The 2D compressible Navier-Stokes solver (eqs. 3-9): cell-centred finite volumes on a Mesh.
+//
+// Space: Roe's flux with Rieper's low-Mach correction (the acoustic waves' velocity jump scaled
+// by the local Mach number, which keeps the pressure field right as M -> 0), linear
+// reconstruction of the primitive variables from least-squares gradients with an optional
+// Venkatakrishnan or Barth-Jespersen limiter, viscous and heat fluxes from face gradients with
+// the usual correction along the line of cell centres.
+// Time: BDF2 in physical time with dual-time inner iterations (local pseudo-time steps, one
+// matrix-free LU-SGS sweep per inner iteration), or explicit SSP Runge-Kutta 3 for
+// verification.
+// Parallel: OpenMP over cells and faces. Every loop writes only its own cell or face, sums are
+// taken in a fixed order, and LU-SGS sweeps colour by colour, so results do not depend on the
+// thread count or on scheduling.
+#pragma once
+
+#include <functional>
+#include <string>
+#include <vector>
+
+#include <Eigen/Core>
+
+#include "panto/core/keys.h"
+#include "panto/flow/gas.h"
+#include "panto/flow/mesh.h"
+
+namespace panto::flow {
+
+enum class LimiterKind { kNone, kVenkatakrishnan, kBarthJespersen };
+const EnumNames<LimiterKind>& LimiterNames();
+enum class TimeScheme { kDualTimeBdf2, kExplicitRk3 };
+const EnumNames<TimeScheme>& TimeSchemeNames();
+enum class BoundaryKind { kFarfield, kInflow, kOutflow, kWall, kSlip, kSymmetry };
+const EnumNames<BoundaryKind>& BoundaryKindNames();
+
+// Scales of the flow: force coefficients, the limiter's smoothness threshold and the norm of
+// the inner residual are made dimensionless with them.
+struct ReferenceOptions {
+  double length_m = 1.0;          // > 0 (the cylinder's diameter, a strip's height)
+  double velocity_mps = 1.0;      // > 0
+  double density_kg_m3 = 1.2;     // > 0
+  double sound_speed_mps = 340.;  // > 0
+  double pressure_pa = 101325.0;  // forces are integrals of p - pressure_pa
+};
+
+struct NumericsOptions {
+  bool second_order = true;  // linear reconstruction; false = first order
+  LimiterKind limiter = LimiterKind::kVenkatakrishnan;
+  double venkatakrishnan_k = 5.0;  // > 0; larger limits less in smooth regions
+  bool low_mach_fix = true;        // Rieper's correction of Roe's dissipation
+};
+
+struct TimeOptions {
+  TimeScheme scheme = TimeScheme::kDualTimeBdf2;
+  double pseudo_cfl = 20.0;        // CFL number of the local pseudo-time steps, > 0
+  int max_inner = 40;              // inner iterations per physical step, >= 1
+  double inner_tolerance = 1e-3;   // drop of the unsteady residual that ends a step, in (0, 1)
+  double cfl = 0.8;                // explicit Runge-Kutta: limit on the acoustic CFL number
+  int threads = 0;                 // OpenMP threads, 0 = all available
+};
+
+struct FlowOptions {
+  GasOptions gas;
+  ReferenceOptions reference;
+  NumericsOptions numerics;
+  TimeOptions time;
+  bool IsValid(std::string* error) const;
+};
+
+// A state as a function of position and time: primitive (rho, u, v, p).
+using StateFunction = std::function<State(const Vec2& x, double t_s)>;
+
+struct BoundaryCondition {
+  std::string group;
+  BoundaryKind kind = BoundaryKind::kWall;
+  // Far field: the outside state (Riemann invariants decide what enters). Inflow: the velocity
+  // and temperature imposed (p/(rho R) of the state). Outflow: the pressure imposed.
+  StateFunction state;
+  // Wall: velocity of the wall (zero if unset). Its normal part must be zero on a fixed mesh.
+  std::function<Vec2(double t_s)> wall_velocity;
+  double wall_temperature_k = 0;  // wall: > 0 isothermal at this temperature, 0 adiabatic
+};
+
+// Force per unit span (N/m) on a boundary group, exerted by the fluid.
+struct GroupForce {
+  Vec2 pressure{0, 0};  // from (p - p_ref) over the faces
+  Vec2 viscous{0, 0};
+  Vec2 total() const { return pressure + viscous; }
+};
+
+struct StepReport {
+  double time_s = 0;         // time reached
+  int inner_iterations = 0;  // dual time; 0 for explicit steps
+  double residual_drop = 0;  // final / first inner residual norm
+  bool converged = true;     // false: the inner iterations hit max_inner
+  bool failed = false;       // non-physical state (negative density or pressure)
+  std::string message;       // what failed, where
+};
+
+class FlowSolver {
+ public:
+  // `mesh` must outlive the solver. Throws panto::Error if the options are invalid, a group of
+  // the mesh has no boundary condition, a condition names a group the mesh lacks, or a
+  // condition that needs a state has none.
+  FlowSolver(const Mesh& mesh, const FlowOptions& options, std::vector<BoundaryCondition> bcs);
+
+  // Sets the state from primitive values at the cell centroids, at time t0.
+  void Initialize(const StateFunction& primitive, double t0_s = 0.0);
+
+  // Advances one physical step of dt_s. On failure the state is left as it was before the step.
+  StepReport Step(double dt_s);
+  // Largest explicit step for the acoustic CFL number `cfl` (viscous limit included).
+  double StableTimeStep(double cfl);
+
+  double time() const { return time_s_; }
+  const Mesh& mesh() const { return mesh_; }
+  const FlowOptions& options() const { return options_; }
+
+  // Spatial residual R(U) at the current state and time (sum of outward fluxes per cell, not
+  // divided by the area), and with it the forces and gradients; used by benchmarks and tests.
+  const Eigen::Matrix4Xd& EvaluateResidual();
+
+  // Force on a boundary group at the state of the last evaluation (every Step ends with one).
+  GroupForce Force(const std::string& group) const;
+  // Primitive state at a point of `cell` (Mesh::FindCell): linear reconstruction, unlimited.
+  State PrimitiveAt(int cell, const Vec2& point) const;
+
+  const Eigen::Matrix4Xd& conservative() const { return u_; }
+  // Primitive variables per cell, from the last evaluation.
+  const Eigen::Matrix4Xd& primitive() const { return w_; }
+  // Vorticity per cell (1/s), from the last evaluation's gradients.
+  double Vorticity(int cell) const;
+  int num_colours() const { return static_cast<int>(colour_start_.size()) - 1; }
+  int threads() const { return threads_; }
+
+ private:
+  void ComputePrimitives(const Eigen::Matrix4Xd& u);
+  void ComputeBoundaryStates(double t);
+  void ComputeGradients();
+  void ComputeLimiters();
+  void ComputeFluxes(double t);
+  void GatherResidual(Eigen::Matrix4Xd& r) const;
+  void ComputeSpectralRadii();
+  void Evaluate(const Eigen::Matrix4Xd& u, double t, Eigen::Matrix4Xd& r);
+  StepReport StepDualTime(double dt);
+  StepReport StepRk3(double dt);
+  double UnsteadyNorm(const Eigen::Matrix4Xd& r) const;
+  bool CheckPhysical(const Eigen::Matrix4Xd& u, std::string* message) const;
+
+  const Mesh& mesh_;
+  FlowOptions options_;
+  std::vector<BoundaryCondition> bc_;  // one per mesh group, in the mesh's group order
+  int threads_ = 1;
+  double time_s_ = 0;
+  int steps_taken_ = 0;
+  double dt_previous_ = 0;
+
+  // Workspace, allocated once.
+  Eigen::Matrix4Xd u_, u_n_, u_nm1_, u_stage_, w_, residual_, flux_, du_;
+  Eigen::Matrix4Xd boundary_w_;  // boundary state per boundary face
+  std::vector<Eigen::Matrix<double, 2, 4>> gradient_;  // column k: gradient of primitive k
+  Eigen::Matrix4Xd limiter_;
+  std::vector<Eigen::Matrix2d> lsq_inverse_;
+  std::vector<double> spectral_;      // per face: (|u.n| + c + viscous) * length, m^2/s
+  std::vector<double> spectral_sum_;  // per cell: sum over its faces
+  std::vector<Vec2> force_p_, force_v_;  // per boundary face
+  std::vector<double> norm_terms_;
+  std::vector<int> colour_cells_, colour_start_, colour_of_;
+  bool evaluated_current_ = false;  // residual_ is R(u_) at time_s_
+  State limiter_scale_sq_;
+};
+
+}  // namespace panto::flow

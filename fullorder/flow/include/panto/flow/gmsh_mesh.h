@@ -1,0 +1,66 @@
+// Meshes from Gmsh: generated from a geometry description through the Gmsh API, or read from a
+// user's .msh file whose boundary curves carry named physical groups.
+#pragma once
+
+#include <string>
+
+#include "panto/core/keys.h"
+#include "panto/flow/mesh.h"
+
+namespace panto::flow {
+
+enum class MeshSource { kRectangle, kCylinderChannel, kFile };
+const EnumNames<MeshSource>& MeshSourceNames();
+
+// An axis-aligned rectangle meshed as a structured grid (Gmsh transfinite), of quadrilaterals
+// or of triangles (each square split alternately). Boundary groups: left, right, bottom, top.
+struct RectangleMeshOptions {
+  double x0_m = 0.0, y0_m = 0.0;  // lower-left corner
+  double length_m = 1.0;          // along x, > 0
+  double height_m = 1.0;          // along y, > 0
+  int cells_x = 20, cells_y = 20;  // >= 1
+  bool triangles = false;          // split every quadrilateral into two triangles
+};
+
+// The channel with a circular cylinder of Schäfer and Turek's benchmark (defaults are its
+// geometry). A ring of quadrilateral layers is wrapped round the cylinder (its boundary layer);
+// triangles fill the rest, with a finer size in the wake. Boundary groups: inlet (x = 0),
+// outlet, bottom, top, cylinder.
+struct CylinderChannelOptions {
+  double length_m = 2.2, height_m = 0.41;
+  double centre_x_m = 0.2, centre_y_m = 0.2;
+  double diameter_m = 0.1;
+  int cells_around = 96;         // quadrilaterals round the cylinder, a multiple of 4
+  int layers = 14;               // quadrilateral layers in the ring, >= 1
+  double ring_thickness_m = 0.03;  // radial thickness of the quadrilateral ring
+  double layer_growth = 1.12;    // ratio of successive layer thicknesses, >= 1
+  double wake_size_m = 0.0075;   // triangle size from the cylinder to wake_length_m behind it
+  double wake_length_m = 1.0;    // length of the refined wake region behind the centre
+  double far_size_m = 0.02;      // triangle size elsewhere
+};
+
+struct MeshOptions {
+  MeshSource source = MeshSource::kRectangle;
+  std::string file;  // a Gmsh .msh file (source: file)
+  RectangleMeshOptions rectangle;
+  CylinderChannelOptions cylinder;
+
+  bool IsValid(std::string* error) const;
+};
+
+// The keys flow.mesh.* (source, file, rectangle.*, cylinder.*).
+void BindKeys(KeySchema& schema, MeshOptions* options, const std::string& prefix);
+
+// Meshes the described geometry, or reads options.file. Throws panto::Error naming the file for
+// a missing or unreadable file, elements other than linear triangles and quadrilaterals, and
+// Gmsh's own errors.
+MeshData MakeMeshData(const MeshOptions& options);
+
+// Reads a .msh file (any version Gmsh reads).
+MeshData ReadMshFile(const std::string& path);
+
+// Writes `data` as a Gmsh .msh file (format 4.1) with its boundary groups, so a generated mesh
+// can be inspected in Gmsh or edited and read back.
+void WriteMshFile(const MeshData& data, const std::string& path);
+
+}  // namespace panto::flow

@@ -1,0 +1,787 @@
+#include "panto/flow/flow_solver.h"
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+
+#ifdef _OPENMP
+#include <omp.h>
+#endif
+
+#include <Eigen/LU>
+
+#include "panto/core/error.h"
+
+namespace panto::flow {
+
+const EnumNames<LimiterKind>& LimiterNames() {
+  static const EnumNames<LimiterKind> names = {{LimiterKind::kNone, "none"},
+                                               {LimiterKind::kVenkatakrishnan, "venkatakrishnan"},
+                                               {LimiterKind::kBarthJespersen, "barth_jespersen"}};
+  return names;
+}
+
+const EnumNames<TimeScheme>& TimeSchemeNames() {
+  static const EnumNames<TimeScheme> names = {{TimeScheme::kDualTimeBdf2, "bdf2_dual_time"},
+                                              {TimeScheme::kExplicitRk3, "rk3"}};
+  return names;
+}
+
+const EnumNames<BoundaryKind>& BoundaryKindNames() {
+  static const EnumNames<BoundaryKind> names = {
+      {BoundaryKind::kFarfield, "farfield"}, {BoundaryKind::kInflow, "inflow"},
+      {BoundaryKind::kOutflow, "outflow"},   {BoundaryKind::kWall, "wall"},
+      {BoundaryKind::kSlip, "slip"},         {BoundaryKind::kSymmetry, "symmetry"}};
+  return names;
+}
+
+bool FlowOptions::IsValid(std::string* error) const {
+  auto fail = [error](const std::string& text) {
+    if (error) *error = text;
+    return false;
+  };
+  if (!gas.IsValid(error)) return false;
+  const ReferenceOptions& r = reference;
+  if (!(r.length_m > 0 && r.velocity_mps > 0 && r.density_kg_m3 > 0 && r.sound_speed_mps > 0))
+    return fail("flow.reference: length, velocity, density and sound speed must all be > 0");
+  if (!(numerics.venkatakrishnan_k > 0))
+    return fail("flow.numerics.venkatakrishnan_k = " + FormatReal(numerics.venkatakrishnan_k) +
+                ": must be > 0");
+  if (!(time.pseudo_cfl > 0))
+    return fail("flow.time.pseudo_cfl = " + FormatReal(time.pseudo_cfl) + ": must be > 0");
+  if (time.max_inner < 1)
+    return fail("flow.time.max_inner = " + std::to_string(time.max_inner) + ": must be >= 1");
+  if (!(time.inner_tolerance > 0 && time.inner_tolerance < 1))
+    return fail("flow.time.inner_tolerance = " + FormatReal(time.inner_tolerance) +
+                ": must be in (0, 1)");
+  if (!(time.cfl > 0)) return fail("flow.time.cfl = " + FormatReal(time.cfl) + ": must be > 0");
+  if (time.threads < 0)
+    return fail("flow.time.threads = " + std::to_string(time.threads) + ": must be >= 0");
+  return true;
+}
+
+namespace {
+
+using Mat24 = Eigen::Matrix<double, 2, 4>;
+
+std::string PointText(const Vec2& p) {
+  return "(" + FormatReal(p.x()) + ", " + FormatReal(p.y()) + ") m";
+}
+
+// Physical flux through a face of unit normal n, per unit length, from a primitive state.
+inline State EulerFlux(const State& w, const Vec2& n, double gamma) {
+  const double un = w[1] * n.x() + w[2] * n.y();
+  const double energy = w[3] / (gamma - 1) + 0.5 * w[0] * (w[1] * w[1] + w[2] * w[2]);
+  return {w[0] * un, w[0] * w[1] * un + w[3] * n.x(), w[0] * w[2] * un + w[3] * n.y(),
+          (energy + w[3]) * un};
+}
+
+// The same from a conservative state (LU-SGS's flux differences).
+inline State EulerFluxConservative(const State& u, const Vec2& n, double gamma) {
+  const double vx = u[1] / u[0], vy = u[2] / u[0];
+  const double p = (gamma - 1) * (u[3] - 0.5 * (u[1] * vx + u[2] * vy));
+  const double un = vx * n.x() + vy * n.y();
+  return {u[0] * un, u[1] * un + p * n.x(), u[2] * un + p * n.y(), (u[3] + p) * un};
+}
+
+// Roe's approximate Riemann solver with Harten's entropy fix on the acoustic waves and, when
+// `low_mach`, Rieper's correction: the normal velocity jump in the acoustic waves is scaled by
+// z = min(1, max Mach). Without it the pressure dissipation grows like 1/M and the solution at
+// M = 0.05 is wrong on any practical mesh.
+inline State RoeFlux(const State& wl, const State& wr, const Vec2& n, double gamma, bool low_mach) {
+  const double sl = std::sqrt(wl[0]), sr = std::sqrt(wr[0]);
+  const double inv = 1.0 / (sl + sr);
+  const double u = (sl * wl[1] + sr * wr[1]) * inv, v = (sl * wl[2] + sr * wr[2]) * inv;
+  const double hl = gamma / (gamma - 1) * wl[3] / wl[0] + 0.5 * (wl[1] * wl[1] + wl[2] * wl[2]);
+  const double hr = gamma / (gamma - 1) * wr[3] / wr[0] + 0.5 * (wr[1] * wr[1] + wr[2] * wr[2]);
+  const double h = (sl * hl + sr * hr) * inv;
+  const double q2 = u * u + v * v;
+  const double c = std::sqrt(std::max((gamma - 1) * (h - 0.5 * q2), 1e-300));
+  const double rho = sl * sr;
+  const double un = u * n.x() + v * n.y();
+
+  const double d_rho = wr[0] - wl[0], d_p = wr[3] - wl[3];
+  const double dux = wr[1] - wl[1], duy = wr[2] - wl[2];
+  double d_un = dux * n.x() + duy * n.y();
+  const double dutx = dux - d_un * n.x(), duty = duy - d_un * n.y();
+  if (low_mach) {
+    const double ml = std::sqrt(wl[1] * wl[1] + wl[2] * wl[2]) / std::sqrt(gamma * wl[3] / wl[0]);
+    const double mr = std::sqrt(wr[1] * wr[1] + wr[2] * wr[2]) / std::sqrt(gamma * wr[3] / wr[0]);
+    d_un *= std::min(1.0, std::max(ml, mr));
+  }
+  const double a1 = (d_p - rho * c * d_un) / (2 * c * c);
+  const double a2 = d_rho - d_p / (c * c);
+  const double a3 = (d_p + rho * c * d_un) / (2 * c * c);
+  const double delta = 0.1 * c;
+  auto fix = [delta](double lambda) {
+    lambda = std::abs(lambda);
+    return lambda < delta ? 0.5 * (lambda * lambda + delta * delta) / delta : lambda;
+  };
+  const double l1 = fix(un - c), l2 = std::abs(un), l3 = fix(un + c);
+
+  State d;
+  d[0] = l1 * a1 + l2 * a2 + l3 * a3;
+  d[1] = l1 * a1 * (u - c * n.x()) + l2 * (a2 * u + rho * dutx) + l3 * a3 * (u + c * n.x());
+  d[2] = l1 * a1 * (v - c * n.y()) + l2 * (a2 * v + rho * duty) + l3 * a3 * (v + c * n.y());
+  d[3] = l1 * a1 * (h - c * un) + l2 * (a2 * 0.5 * q2 + rho * (u * dutx + v * duty)) +
+         l3 * a3 * (h + c * un);
+  return 0.5 * (EulerFlux(wl, n, gamma) + EulerFlux(wr, n, gamma) - d);
+}
+
+// Viscous flux (eqs. 5-7) per unit length from face gradients of u, v, T and face values.
+inline State ViscousFlux(const Vec2& gu, const Vec2& gv, const Vec2& gt, double u, double v,
+                         double mu, double k, bool heat, const Vec2& n) {
+  const double div = gu.x() + gv.y();
+  const double txx = mu * (2 * gu.x() - 2.0 / 3.0 * div);
+  const double tyy = mu * (2 * gv.y() - 2.0 / 3.0 * div);
+  const double txy = mu * (gu.y() + gv.x());
+  const double fx = txx * n.x() + txy * n.y(), fy = txy * n.x() + tyy * n.y();
+  return {0.0, fx, fy, u * fx + v * fy + (heat ? k * gt.dot(n) : 0.0)};
+}
+
+// Gradient of T = p / (rho R) from the primitive gradients.
+inline Vec2 TemperatureGradient(const State& w, const Mat24& g, double r) {
+  return (g.col(3) / w[0] - w[3] / (w[0] * w[0]) * g.col(0)) / r;
+}
+
+// Venkatakrishnan's smooth limiter function for an allowed change d1 and a proposed change d2.
+inline double Venkatakrishnan(double d1, double d2, double eps2) {
+  const double num = (d1 * d1 + eps2) * d2 + 2 * d2 * d2 * d1;
+  const double den = d2 * (d1 * d1 + 2 * d2 * d2 + d1 * d2 + eps2);
+  return num / den;
+}
+
+}  // namespace
+
+FlowSolver::FlowSolver(const Mesh& mesh, const FlowOptions& options,
+                       std::vector<BoundaryCondition> bcs)
+    : mesh_(mesh), options_(options) {
+  std::string error;
+  PANTO_CHECK(options_.IsValid(&error), error);
+  // One condition per mesh group, in the mesh's order.
+  bc_.resize(mesh.groups().size());
+  std::vector<bool> assigned(bc_.size(), false);
+  for (BoundaryCondition& bc : bcs) {
+    const int g = mesh.FindGroup(bc.group);
+    std::string groups;
+    for (const auto& grp : mesh.groups()) groups += (groups.empty() ? "" : ", ") + grp.name;
+    PANTO_CHECK(g >= 0, "boundary condition for '" + bc.group + "': the mesh (" + mesh.source() +
+                            ") has no such boundary group (it has: " + groups + ")");
+    PANTO_CHECK(!assigned[g], "boundary group '" + bc.group + "' is given two conditions");
+    const bool needs_state = bc.kind == BoundaryKind::kFarfield ||
+                             bc.kind == BoundaryKind::kInflow || bc.kind == BoundaryKind::kOutflow;
+    PANTO_CHECK(!needs_state || bc.state, "boundary condition " +
+                                              NameOf(BoundaryKindNames(), bc.kind) + " on '" +
+                                              bc.group + "' needs an outside state");
+    PANTO_CHECK(bc.wall_temperature_k >= 0, "boundary group '" + bc.group +
+                                                "': wall temperature must be >= 0 (0 = adiabatic)");
+    assigned[g] = true;
+    bc_[g] = std::move(bc);
+  }
+  for (size_t g = 0; g < bc_.size(); ++g)
+    PANTO_CHECK(assigned[g], "boundary group '" + mesh.groups()[g].name + "' of the mesh (" +
+                                 mesh.source() + ") has no boundary condition");
+
+#ifdef _OPENMP
+  threads_ = options_.time.threads > 0 ? options_.time.threads : omp_get_max_threads();
+#else
+  threads_ = 1;
+#endif
+
+  const int nc = mesh.num_cells(), nf = mesh.num_faces(), nb = nf - mesh.num_interior_faces();
+  for (Eigen::Matrix4Xd* m : {&u_, &u_n_, &u_nm1_, &u_stage_, &w_, &residual_, &du_, &limiter_})
+    m->setZero(4, nc);
+  flux_.setZero(4, nf);
+  boundary_w_.setZero(4, nb);
+  gradient_.assign(nc, Mat24::Zero());
+  spectral_.assign(nf, 0.0);
+  spectral_sum_.assign(nc, 0.0);
+  force_p_.assign(nb, Vec2::Zero());
+  force_v_.assign(nb, Vec2::Zero());
+  norm_terms_.assign(nc, 0.0);
+  limiter_.setOnes();
+
+  // Least-squares gradient matrices, inverse-distance-squared weights (robust on the stretched
+  // cells of boundary layers); boundary faces take part with their face-centre values.
+  lsq_inverse_.resize(nc);
+  for (int c = 0; c < nc; ++c) {
+    Eigen::Matrix2d a = Eigen::Matrix2d::Zero();
+    for (int k = 0; k < mesh.cell_face_count(c); ++k) {
+      const Face& f = mesh.face(mesh.cell_faces_begin(c)[k]);
+      const Vec2 d = f.boundary() ? f.from_left
+                     : f.left == c ? Vec2(f.from_left - f.from_right)
+                                   : Vec2(f.from_right - f.from_left);
+      a += d * d.transpose() / d.squaredNorm();
+    }
+    PANTO_CHECK(std::abs(a.determinant()) > 1e-12,
+                mesh.source() + ": the cell at " + PointText(mesh.cell_centroid(c)) +
+                    " has too few neighbours in independent directions for a gradient");
+    lsq_inverse_[c] = a.inverse();
+  }
+
+  // Greedy colouring: no two cells sharing a face have the same colour, so each colour's cells
+  // can be swept in parallel with the result of a sequential sweep in colour order.
+  std::vector<int> colour(nc, -1);
+  int colours = 0;
+  for (int c = 0; c < nc; ++c) {
+    unsigned used = 0;
+    for (int k = 0; k < mesh.cell_face_count(c); ++k) {
+      const Face& f = mesh.face(mesh.cell_faces_begin(c)[k]);
+      if (f.boundary()) continue;
+      const int other = f.left == c ? f.right : f.left;
+      if (colour[other] >= 0 && colour[other] < 32) used |= 1u << colour[other];
+    }
+    int pick = 0;
+    while (used & (1u << pick)) ++pick;
+    colour[c] = pick;
+    colours = std::max(colours, pick + 1);
+  }
+  colour_start_.assign(colours + 1, 0);
+  for (int c = 0; c < nc; ++c) ++colour_start_[colour[c] + 1];
+  for (int k = 0; k < colours; ++k) colour_start_[k + 1] += colour_start_[k];
+  colour_cells_.resize(nc);
+  std::vector<int> fill(colour_start_.begin(), colour_start_.end() - 1);
+  for (int c = 0; c < nc; ++c) colour_cells_[fill[colour[c]]++] = c;
+  colour_of_ = std::move(colour);
+
+  // Limiter threshold of Venkatakrishnan, eps^2 = (K h / L)^3 scale^2: differences below this
+  // fraction of the flow's own scales are left unlimited, so smooth extrema are not clipped.
+  const ReferenceOptions& r = options_.reference;
+  limiter_scale_sq_ = State(r.density_kg_m3, r.velocity_mps, r.velocity_mps,
+                            r.density_kg_m3 * r.velocity_mps * r.velocity_mps)
+                          .cwiseAbs2();
+}
+
+void FlowSolver::Initialize(const StateFunction& primitive, double t0_s) {
+  const double gamma = options_.gas.gamma;
+  for (int c = 0; c < mesh_.num_cells(); ++c) {
+    const State w = primitive(mesh_.cell_centroid(c), t0_s);
+    PANTO_CHECK(w[0] > 0 && w[3] > 0, "initial state at " + PointText(mesh_.cell_centroid(c)) +
+                                          ": density and pressure must be positive");
+    u_.col(c) = ToConservative(w, gamma);
+  }
+  time_s_ = t0_s;
+  steps_taken_ = 0;
+  dt_previous_ = 0;
+  Evaluate(u_, time_s_, residual_);
+  evaluated_current_ = true;
+}
+
+void FlowSolver::ComputePrimitives(const Eigen::Matrix4Xd& u) {
+  const double gamma = options_.gas.gamma;
+  const int nc = mesh_.num_cells();
+#pragma omp parallel for num_threads(threads_) schedule(static)
+  for (int c = 0; c < nc; ++c) w_.col(c) = ToPrimitive(u.col(c), gamma);
+}
+
+void FlowSolver::ComputeBoundaryStates(double t) {
+  const double gamma = options_.gas.gamma, rgas = options_.gas.gas_constant_j_per_kg_k;
+  const int first = mesh_.num_interior_faces(), nf = mesh_.num_faces();
+  for (size_t g = 0; g < bc_.size(); ++g) {
+    const BoundaryCondition& bc = bc_[g];
+    const BoundaryGroup& group = mesh_.groups()[g];
+    const Vec2 wall_velocity = bc.wall_velocity ? bc.wall_velocity(t) : Vec2::Zero();
+    // The callbacks may not be thread-safe: boundary states are set serially (boundary faces are
+    // few).
+    for (int f = group.first_face; f < group.end_face; ++f) {
+      const Face& face = mesh_.face(f);
+      const State wi = w_.col(face.left);
+      const Vec2 n = face.normal;
+      const double ci = std::sqrt(gamma * wi[3] / wi[0]);
+      const double uni = wi[1] * n.x() + wi[2] * n.y();
+      State wb = wi;
+      switch (bc.kind) {
+        case BoundaryKind::kFarfield: {
+          const State we = bc.state(face.centroid, t);
+          const double ce = std::sqrt(gamma * we[3] / we[0]);
+          const double une = we[1] * n.x() + we[2] * n.y();
+          if (une <= -ce) {
+            wb = we;  // supersonic inflow
+          } else if (uni >= ci) {
+            wb = wi;  // supersonic outflow
+          } else {
+            // Riemann invariants: the outgoing one from inside, the incoming one from outside.
+            const double r_out = uni + 2 * ci / (gamma - 1);
+            const double r_in = une - 2 * ce / (gamma - 1);
+            const double unb = 0.5 * (r_out + r_in);
+            const double cb = 0.25 * (gamma - 1) * (r_out - r_in);
+            const State& ws = unb < 0 ? we : wi;  // entropy and tangential velocity upstream
+            const double entropy = ws[3] / std::pow(ws[0], gamma);
+            const double usn = ws[1] * n.x() + ws[2] * n.y();
+            const double rho = std::pow(cb * cb / (gamma * entropy), 1 / (gamma - 1));
+            wb = State(rho, ws[1] + (unb - usn) * n.x(), ws[2] + (unb - usn) * n.y(),
+                       rho * cb * cb / gamma);
+          }
+          break;
+        }
+        case BoundaryKind::kInflow: {
+          // Velocity and temperature imposed; the pressure from the outgoing acoustic
+          // characteristic, p + rho c u_n = const along u_n + c.
+          const State we = bc.state(face.centroid, t);
+          const double unb = we[1] * n.x() + we[2] * n.y();
+          const double p = wi[3] + wi[0] * ci * (uni - unb);
+          const double temperature = we[3] / (we[0] * rgas);
+          wb = State(p / (rgas * temperature), we[1], we[2], p);
+          break;
+        }
+        case BoundaryKind::kOutflow: {
+          if (uni >= ci) break;  // supersonic: everything from inside
+          // Pressure imposed; entropy, tangential velocity and the outgoing acoustic
+          // characteristic from inside.
+          const double p = bc.state(face.centroid, t)[3];
+          const double unb = uni + (wi[3] - p) / (wi[0] * ci);
+          const double rho = wi[0] * std::pow(p / wi[3], 1 / gamma);
+          wb = State(rho, wi[1] + (unb - uni) * n.x(), wi[2] + (unb - uni) * n.y(), p);
+          break;
+        }
+        case BoundaryKind::kWall: {
+          wb[1] = wall_velocity.x();
+          wb[2] = wall_velocity.y();
+          if (bc.wall_temperature_k > 0) wb[0] = wi[3] / (rgas * bc.wall_temperature_k);
+          break;
+        }
+        case BoundaryKind::kSlip:
+        case BoundaryKind::kSymmetry:
+          wb[1] -= uni * n.x();
+          wb[2] -= uni * n.y();
+          break;
+      }
+      boundary_w_.col(f - first) = wb;
+    }
+  }
+  (void)nf;
+}
+
+void FlowSolver::ComputeGradients() {
+  const int nc = mesh_.num_cells(), first = mesh_.num_interior_faces();
+#pragma omp parallel for num_threads(threads_) schedule(static)
+  for (int c = 0; c < nc; ++c) {
+    const State wc = w_.col(c);
+    Mat24 b = Mat24::Zero();
+    const int* faces = mesh_.cell_faces_begin(c);
+    for (int k = 0; k < mesh_.cell_face_count(c); ++k) {
+      const int fi = faces[k];
+      const Face& f = mesh_.face(fi);
+      Vec2 d;
+      State other;
+      if (f.boundary()) {
+        d = f.from_left;
+        other = boundary_w_.col(fi - first);
+      } else if (f.left == c) {
+        d = f.from_left - f.from_right;
+        other = w_.col(f.right);
+      } else {
+        d = f.from_right - f.from_left;
+        other = w_.col(f.left);
+      }
+      b += (d / d.squaredNorm()) * (other - wc).transpose();
+    }
+    gradient_[c] = lsq_inverse_[c] * b;
+  }
+}
+
+void FlowSolver::ComputeLimiters() {
+  const int nc = mesh_.num_cells(), first = mesh_.num_interior_faces();
+  const LimiterKind kind = options_.numerics.limiter;
+  if (kind == LimiterKind::kNone) {
+    limiter_.setOnes();
+    return;
+  }
+  const double k3 = std::pow(options_.numerics.venkatakrishnan_k, 3);
+  const double l3 = std::pow(options_.reference.length_m, 3);
+#pragma omp parallel for num_threads(threads_) schedule(static)
+  for (int c = 0; c < nc; ++c) {
+    const State wc = w_.col(c);
+    State lo = wc, hi = wc;
+    const int* faces = mesh_.cell_faces_begin(c);
+    const int count = mesh_.cell_face_count(c);
+    for (int k = 0; k < count; ++k) {
+      const Face& f = mesh_.face(faces[k]);
+      const State other = f.boundary() ? State(boundary_w_.col(faces[k] - first))
+                          : f.left == c ? State(w_.col(f.right))
+                                        : State(w_.col(f.left));
+      lo = lo.cwiseMin(other);
+      hi = hi.cwiseMax(other);
+    }
+    const State d_max = hi - wc, d_min = lo - wc;
+    const double h3 = std::pow(mesh_.cell_area(c), 1.5);
+    State phi = State::Ones();
+    for (int k = 0; k < count; ++k) {
+      const Face& f = mesh_.face(faces[k]);
+      const Vec2& r = f.left == c ? f.from_left : f.from_right;
+      for (int v = 0; v < 4; ++v) {
+        const double d2 = gradient_[c].col(v).dot(r);
+        if (std::abs(d2) < 1e-300) continue;
+        const double d1 = d2 > 0 ? d_max[v] : d_min[v];
+        double psi;
+        if (kind == LimiterKind::kBarthJespersen) {
+          psi = std::min(1.0, d1 / d2);
+        } else {
+          psi = Venkatakrishnan(d1, d2, k3 * h3 / l3 * limiter_scale_sq_[v]);
+        }
+        phi[v] = std::min(phi[v], std::max(psi, 0.0));
+      }
+    }
+    limiter_.col(c) = phi;
+  }
+}
+
+void FlowSolver::ComputeFluxes(double t) {
+  const GasOptions& gas = options_.gas;
+  const double gamma = gas.gamma, rgas = gas.gas_constant_j_per_kg_k;
+  const bool second = options_.numerics.second_order, viscous = gas.viscous();
+  const bool low_mach = options_.numerics.low_mach_fix;
+  const double cp_over_pr = gas.cp() / gas.prandtl;
+  const int ni = mesh_.num_interior_faces(), nf = mesh_.num_faces();
+  const double p_ref = options_.reference.pressure_pa;
+
+  auto reconstruct = [&](int c, const Vec2& r) -> State {
+    const State wc = w_.col(c);
+    if (!second) return wc;
+    State w = wc + limiter_.col(c).cwiseProduct(gradient_[c].transpose() * r);
+    // A reconstruction that would make density or pressure non-positive falls back to the
+    // cell value: positivity before accuracy at the odd face behind a strong wave.
+    if (w[0] <= 0 || w[3] <= 0) return wc;
+    return w;
+  };
+
+#pragma omp parallel for num_threads(threads_) schedule(static)
+  for (int fi = 0; fi < ni; ++fi) {
+    const Face& f = mesh_.face(fi);
+    const State wl = reconstruct(f.left, f.from_left);
+    const State wr = reconstruct(f.right, f.from_right);
+    State flux = RoeFlux(wl, wr, f.normal, gamma, low_mach);
+    if (viscous) {
+      const State a = w_.col(f.left), b = w_.col(f.right);
+      const Mat24& ga = gradient_[f.left];
+      const Mat24& gb = gradient_[f.right];
+      const Vec2 d = f.from_left - f.from_right;
+      const double dist = d.norm();
+      const Vec2 e = d / dist;
+      auto corrected = [&](const Vec2& mean, double jump) -> Vec2 {
+        return mean + (jump / dist - mean.dot(e)) * e;
+      };
+      const double ta = a[3] / (a[0] * rgas), tb = b[3] / (b[0] * rgas);
+      const Vec2 gu = corrected(0.5 * (ga.col(1) + gb.col(1)), b[1] - a[1]);
+      const Vec2 gv = corrected(0.5 * (ga.col(2) + gb.col(2)), b[2] - a[2]);
+      const Vec2 gt = corrected(
+          0.5 * (TemperatureGradient(a, ga, rgas) + TemperatureGradient(b, gb, rgas)), tb - ta);
+      const double tf = 0.5 * (ta + tb), mu = gas.Viscosity(tf);
+      flux -= ViscousFlux(gu, gv, gt, 0.5 * (a[1] + b[1]), 0.5 * (a[2] + b[2]), mu,
+                          mu * cp_over_pr, true, f.normal);
+    }
+    flux_.col(fi) = flux * f.length;
+  }
+
+#pragma omp parallel for num_threads(threads_) schedule(static)
+  for (int fi = ni; fi < nf; ++fi) {
+    const Face& f = mesh_.face(fi);
+    const int b = fi - ni;
+    const BoundaryKind kind = bc_[f.group].kind;
+    const State wb = boundary_w_.col(b);
+    State flux;
+    double p_face;
+    const bool is_wall = kind == BoundaryKind::kWall || kind == BoundaryKind::kSlip ||
+                         kind == BoundaryKind::kSymmetry;
+    if (is_wall) {
+      // No mass crosses a wall; the pressure is the interior's, reconstructed to the face.
+      p_face = reconstruct(f.left, f.from_left)[3];
+      const double wn = wb[1] * f.normal.x() + wb[2] * f.normal.y();
+      flux = State(0.0, p_face * f.normal.x(), p_face * f.normal.y(), p_face * wn);
+    } else {
+      flux = EulerFlux(wb, f.normal, gamma);
+      p_face = wb[3];
+    }
+    Vec2 viscous_force = Vec2::Zero();
+    if (viscous && kind != BoundaryKind::kSlip && kind != BoundaryKind::kSymmetry) {
+      const State a = w_.col(f.left);
+      const Mat24& ga = gradient_[f.left];
+      const double dist = f.from_left.norm();
+      const Vec2 e = f.from_left / dist;
+      auto corrected = [&](const Vec2& g, double jump) -> Vec2 {
+        return g + (jump / dist - g.dot(e)) * e;
+      };
+      const double ta = a[3] / (a[0] * rgas), tb = wb[3] / (wb[0] * rgas);
+      const Vec2 gu = corrected(ga.col(1), wb[1] - a[1]);
+      const Vec2 gv = corrected(ga.col(2), wb[2] - a[2]);
+      const Vec2 gt = corrected(TemperatureGradient(a, ga, rgas), tb - ta);
+      const bool heat = !(kind == BoundaryKind::kWall && bc_[f.group].wall_temperature_k <= 0);
+      const double mu = gas.Viscosity(tb);
+      const State fv = ViscousFlux(gu, gv, gt, wb[1], wb[2], mu, mu * cp_over_pr, heat, f.normal);
+      flux -= fv;
+      viscous_force = -Vec2(fv[1], fv[2]) * f.length;
+    }
+    flux_.col(fi) = flux * f.length;
+    // Force by the fluid on the boundary: momentum leaving the fluid through it.
+    force_p_[b] = (p_face - p_ref) * f.length * f.normal;
+    force_v_[b] = viscous_force;
+  }
+  (void)t;
+}
+
+void FlowSolver::GatherResidual(Eigen::Matrix4Xd& r) const {
+  const int nc = mesh_.num_cells();
+#pragma omp parallel for num_threads(threads_) schedule(static)
+  for (int c = 0; c < nc; ++c) {
+    State sum = State::Zero();
+    const int* faces = mesh_.cell_faces_begin(c);
+    for (int k = 0; k < mesh_.cell_face_count(c); ++k) {
+      const int fi = faces[k];
+      if (mesh_.face(fi).left == c)
+        sum += flux_.col(fi);
+      else
+        sum -= flux_.col(fi);
+    }
+    r.col(c) = sum;
+  }
+}
+
+void FlowSolver::ComputeSpectralRadii() {
+  const GasOptions& gas = options_.gas;
+  const double gamma = gas.gamma, rgas = gas.gas_constant_j_per_kg_k;
+  const double visc_factor = std::max(4.0 / 3.0, gamma / gas.prandtl);
+  const int ni = mesh_.num_interior_faces(), nf = mesh_.num_faces(), nc = mesh_.num_cells();
+  auto radius = [&](const State& w, const Vec2& n, double normal_distance) {
+    const double c = std::sqrt(gamma * w[3] / w[0]);
+    double r = std::abs(w[1] * n.x() + w[2] * n.y()) + c;
+    if (gas.viscous()) {
+      const double nu = visc_factor * gas.Viscosity(w[3] / (w[0] * rgas)) / w[0];
+      r += 2 * nu / normal_distance;
+    }
+    return r;
+  };
+#pragma omp parallel for num_threads(threads_) schedule(static)
+  for (int fi = 0; fi < nf; ++fi) {
+    const Face& f = mesh_.face(fi);
+    if (fi < ni) {
+      const State w = 0.5 * (w_.col(f.left) + w_.col(f.right));
+      spectral_[fi] =
+          radius(w, f.normal, std::abs((f.from_left - f.from_right).dot(f.normal))) * f.length;
+    } else {
+      spectral_[fi] =
+          radius(w_.col(f.left), f.normal, 2 * std::abs(f.from_left.dot(f.normal))) * f.length;
+    }
+  }
+#pragma omp parallel for num_threads(threads_) schedule(static)
+  for (int c = 0; c < nc; ++c) {
+    double sum = 0;
+    const int* faces = mesh_.cell_faces_begin(c);
+    for (int k = 0; k < mesh_.cell_face_count(c); ++k) sum += spectral_[faces[k]];
+    spectral_sum_[c] = sum;
+  }
+}
+
+void FlowSolver::Evaluate(const Eigen::Matrix4Xd& u, double t, Eigen::Matrix4Xd& r) {
+  ComputePrimitives(u);
+  ComputeBoundaryStates(t);
+  if (options_.numerics.second_order || options_.gas.viscous()) ComputeGradients();
+  if (options_.numerics.second_order) ComputeLimiters();
+  ComputeFluxes(t);
+  GatherResidual(r);
+}
+
+const Eigen::Matrix4Xd& FlowSolver::EvaluateResidual() {
+  Evaluate(u_, time_s_, residual_);
+  evaluated_current_ = true;
+  return residual_;
+}
+
+double FlowSolver::StableTimeStep(double cfl) {
+  ComputeSpectralRadii();  // from the primitives of the last evaluation, the current state
+  double dt = std::numeric_limits<double>::infinity();
+  for (int c = 0; c < mesh_.num_cells(); ++c)
+    dt = std::min(dt, cfl * mesh_.cell_area(c) / spectral_sum_[c]);
+  return dt;
+}
+
+double FlowSolver::UnsteadyNorm(const Eigen::Matrix4Xd& r) const {
+  const ReferenceOptions& ref = options_.reference;
+  const double rho = ref.density_kg_m3, c = ref.sound_speed_mps;
+  // Acoustic scales for the conservative variables, times the convective rate U/L.
+  const State inv_scale =
+      State(1 / rho, 1 / (rho * c), 1 / (rho * c), 1 / (rho * c * c)) * ref.length_m /
+      ref.velocity_mps;
+  const int nc = mesh_.num_cells();
+  std::vector<double>& terms = const_cast<std::vector<double>&>(norm_terms_);
+#pragma omp parallel for num_threads(threads_) schedule(static)
+  for (int k = 0; k < nc; ++k)
+    terms[k] = (r.col(k).cwiseProduct(inv_scale) / mesh_.cell_area(k)).squaredNorm();
+  double sum = 0;
+  for (int k = 0; k < nc; ++k) sum += terms[k];  // fixed order: reproducible
+  return std::sqrt(sum / nc);
+}
+
+bool FlowSolver::CheckPhysical(const Eigen::Matrix4Xd& u, std::string* message) const {
+  const double gamma = options_.gas.gamma;
+  for (int c = 0; c < mesh_.num_cells(); ++c) {
+    const State w = ToPrimitive(u.col(c), gamma);
+    if (!(w[0] > 0) || !(w[3] > 0) || !std::isfinite(w[1]) || !std::isfinite(w[2])) {
+      *message = "non-physical state (density " + FormatReal(w[0]) + " kg/m^3, pressure " +
+                 FormatReal(w[3]) + " Pa) in the cell at " + PointText(mesh_.cell_centroid(c)) +
+                 " at t = " + FormatReal(time_s_) + " s";
+      return false;
+    }
+  }
+  return true;
+}
+
+StepReport FlowSolver::Step(double dt_s) {
+  PANTO_CHECK(dt_s > 0 && std::isfinite(dt_s),
+              "flow step dt = " + FormatReal(dt_s) + " s: must be positive and finite");
+  return options_.time.scheme == TimeScheme::kExplicitRk3 ? StepRk3(dt_s) : StepDualTime(dt_s);
+}
+
+StepReport FlowSolver::StepRk3(double dt) {
+  StepReport report;
+  const int nc = mesh_.num_cells();
+  u_n_ = u_;
+  if (!evaluated_current_) Evaluate(u_, time_s_, residual_);
+  auto update = [&](double a, double b, const Eigen::Matrix4Xd& base, Eigen::Matrix4Xd& out) {
+    // out = a * u_n + b * (base - dt R / area)
+#pragma omp parallel for num_threads(threads_) schedule(static)
+    for (int c = 0; c < nc; ++c)
+      out.col(c) = a * u_n_.col(c) +
+                   b * (base.col(c) - dt / mesh_.cell_area(c) * residual_.col(c));
+  };
+  update(0.0, 1.0, u_n_, u_stage_);
+  Evaluate(u_stage_, time_s_ + dt, residual_);
+  update(0.75, 0.25, u_stage_, u_stage_);
+  Evaluate(u_stage_, time_s_ + 0.5 * dt, residual_);
+  update(1.0 / 3.0, 2.0 / 3.0, u_stage_, u_);
+  if (!CheckPhysical(u_, &report.message)) {
+    u_ = u_n_;
+    evaluated_current_ = false;
+    report.failed = true;
+    report.time_s = time_s_;
+    return report;
+  }
+  time_s_ += dt;
+  ++steps_taken_;
+  dt_previous_ = dt;
+  Evaluate(u_, time_s_, residual_);
+  evaluated_current_ = true;
+  report.time_s = time_s_;
+  return report;
+}
+
+StepReport FlowSolver::StepDualTime(double dt) {
+  StepReport report;
+  const int nc = mesh_.num_cells();
+  const double t_new = time_s_ + dt;
+  // BDF2 with a variable step (BDF1 on the first step): dU/dt ~ (a0 U + a1 U^n + a2 U^n-1)/dt.
+  double a0 = 1, a1 = -1, a2 = 0;
+  if (steps_taken_ > 0) {
+    const double w = dt / dt_previous_;
+    a0 = (1 + 2 * w) / (1 + w);
+    a1 = -(1 + w);
+    a2 = w * w / (1 + w);
+  }
+  u_n_ = u_;
+  // Initial guess: linear extrapolation in time, unless it is non-physical.
+  if (steps_taken_ > 0) {
+    const double w = dt / dt_previous_;
+    u_ = u_n_ + w * (u_n_ - u_nm1_);
+    std::string ignored;
+    if (!CheckPhysical(u_, &ignored)) u_ = u_n_;
+  }
+  const double inv_cfl = 1.0 / options_.time.pseudo_cfl;
+  const double gamma = options_.gas.gamma;
+  double norm0 = 0, norm = 0;
+  int iteration = 0;
+  for (;; ++iteration) {
+    Evaluate(u_, t_new, residual_);
+#pragma omp parallel for num_threads(threads_) schedule(static)
+    for (int c = 0; c < nc; ++c)
+      residual_.col(c) += mesh_.cell_area(c) / dt *
+                          (a0 * u_.col(c) + a1 * u_n_.col(c) + a2 * u_nm1_.col(c));
+    norm = UnsteadyNorm(residual_);
+    if (iteration == 0) norm0 = norm;
+    if (norm <= options_.time.inner_tolerance * norm0 || norm < 1e-14) break;
+    if (iteration == options_.time.max_inner) {
+      report.converged = false;
+      break;
+    }
+    // One LU-SGS sweep on (D + L + U) dU = -R*, with D = sum of face spectral radii times
+    // (1/CFL + 1/2) + a0 area/dt and the off-diagonal blocks from flux differences
+    // (Sharov and Nakahashi's matrix-free form).
+    ComputeSpectralRadii();
+    auto off_diagonal = [&](int c, int colour, bool lower) {
+      State sum = State::Zero();
+      const int* faces = mesh_.cell_faces_begin(c);
+      for (int k = 0; k < mesh_.cell_face_count(c); ++k) {
+        const int fi = faces[k];
+        const Face& f = mesh_.face(fi);
+        if (f.boundary()) continue;
+        const int other = f.left == c ? f.right : f.left;
+        if (lower ? colour_of_[other] >= colour : colour_of_[other] <= colour) continue;
+        const Vec2 n = f.left == c ? f.normal : Vec2(-f.normal);
+        const State uo = u_.col(other), duo = du_.col(other);
+        const State df = EulerFluxConservative(uo + duo, n, gamma) - EulerFluxConservative(uo, n, gamma);
+        sum += 0.5 * (df * f.length - spectral_[fi] * duo);
+      }
+      return sum;
+    };
+    auto diagonal = [&](int c) {
+      return spectral_sum_[c] * (inv_cfl + 0.5) + a0 * mesh_.cell_area(c) / dt;
+    };
+    const int colours = num_colours();
+    for (int colour = 0; colour < colours; ++colour) {
+#pragma omp parallel for num_threads(threads_) schedule(static)
+      for (int k = colour_start_[colour]; k < colour_start_[colour + 1]; ++k) {
+        const int c = colour_cells_[k];
+        du_.col(c) = (-residual_.col(c) - off_diagonal(c, colour, true)) / diagonal(c);
+      }
+    }
+    for (int colour = colours - 1; colour >= 0; --colour) {
+#pragma omp parallel for num_threads(threads_) schedule(static)
+      for (int k = colour_start_[colour]; k < colour_start_[colour + 1]; ++k) {
+        const int c = colour_cells_[k];
+        du_.col(c) -= off_diagonal(c, colour, false) / diagonal(c);
+      }
+    }
+    u_ += du_;
+    if (!CheckPhysical(u_, &report.message)) {
+      u_ = u_n_;
+      Evaluate(u_, time_s_, residual_);
+      evaluated_current_ = true;
+      report.failed = true;
+      report.time_s = time_s_;
+      report.inner_iterations = iteration + 1;
+      return report;
+    }
+  }
+  report.inner_iterations = iteration;
+  report.residual_drop = norm0 > 0 ? norm / norm0 : 0.0;
+  u_nm1_ = u_n_;
+  dt_previous_ = dt;
+  time_s_ = t_new;
+  ++steps_taken_;
+  // The last evaluation was at the final state and time: forces and gradients are current, but
+  // residual_ holds the unsteady residual, so the next explicit use must re-evaluate.
+  evaluated_current_ = false;
+  report.time_s = time_s_;
+  return report;
+}
+
+GroupForce FlowSolver::Force(const std::string& group) const {
+  const int g = mesh_.FindGroup(group);
+  PANTO_CHECK(g >= 0, "force on '" + group + "': the mesh has no such boundary group");
+  GroupForce force;
+  const BoundaryGroup& grp = mesh_.groups()[g];
+  for (int f = grp.first_face; f < grp.end_face; ++f) {
+    force.pressure += force_p_[f - mesh_.num_interior_faces()];
+    force.viscous += force_v_[f - mesh_.num_interior_faces()];
+  }
+  return force;
+}
+
+State FlowSolver::PrimitiveAt(int cell, const Vec2& point) const {
+  PANTO_ASSERT(cell >= 0 && cell < mesh_.num_cells());
+  return w_.col(cell) + gradient_[cell].transpose() * (point - mesh_.cell_centroid(cell));
+}
+
+double FlowSolver::Vorticity(int cell) const {
+  return gradient_[cell](0, 2) - gradient_[cell](1, 1);
+}
+
+}  // namespace panto::flow

@@ -1,0 +1,364 @@
+#include "panto/flow/gmsh_mesh.h"
+
+#include <algorithm>
+#include <cmath>
+#include <filesystem>
+#include <map>
+#include <numbers>
+#include <unordered_map>
+
+#include <gmsh.h>
+
+#include "panto/core/error.h"
+#include "panto/core/io.h"
+
+namespace panto::flow {
+
+const EnumNames<MeshSource>& MeshSourceNames() {
+  static const EnumNames<MeshSource> names = {{MeshSource::kRectangle, "rectangle"},
+                                              {MeshSource::kCylinderChannel, "cylinder_channel"},
+                                              {MeshSource::kFile, "file"}};
+  return names;
+}
+
+bool MeshOptions::IsValid(std::string* error) const {
+  auto fail = [error](const std::string& text) {
+    if (error) *error = text;
+    return false;
+  };
+  if (source == MeshSource::kFile && file.empty())
+    return fail("flow.mesh.file is empty: source 'file' needs a .msh file");
+  if (source == MeshSource::kCylinderChannel) {
+    const CylinderChannelOptions& c = cylinder;
+    if (c.cells_around % 4 != 0)
+      return fail("flow.mesh.cylinder.cells_around = " + std::to_string(c.cells_around) +
+                  ": must be a multiple of 4");
+    const double outer = 0.5 * c.diameter_m + c.ring_thickness_m;
+    if (c.centre_x_m - outer <= 0 || c.centre_x_m + outer >= c.length_m ||
+        c.centre_y_m - outer <= 0 || c.centre_y_m + outer >= c.height_m)
+      return fail("flow.mesh.cylinder: the cylinder with its ring (radius " + FormatReal(outer) +
+                  " m) does not fit inside the channel");
+  }
+  return true;
+}
+
+void BindKeys(KeySchema& schema, MeshOptions* o, const std::string& p) {
+  schema.Choice(p + "source", &o->source, MeshSourceNames(),
+                "where the mesh comes from: a generated rectangle or cylinder channel, or a "
+                "Gmsh .msh file with named physical curves");
+  schema.Path(p + "file", &o->file, "Gmsh mesh file (source: file)");
+  RectangleMeshOptions* r = &o->rectangle;
+  const std::string pr = p + "rectangle.";
+  schema.Real(pr + "x0_m", &r->x0_m, "m", Range::Any(), "x of the lower-left corner");
+  schema.Real(pr + "y0_m", &r->y0_m, "m", Range::Any(), "y of the lower-left corner");
+  schema.Real(pr + "length_m", &r->length_m, "m", Range::Positive(), "extent along x");
+  schema.Real(pr + "height_m", &r->height_m, "m", Range::Positive(), "extent along y");
+  schema.Integer(pr + "cells_x", &r->cells_x, Range::AtLeast(1), "cells along x");
+  schema.Integer(pr + "cells_y", &r->cells_y, Range::AtLeast(1), "cells along y");
+  schema.Bool(pr + "triangles", &r->triangles,
+              "split each quadrilateral into two triangles (alternating diagonals)");
+  CylinderChannelOptions* c = &o->cylinder;
+  const std::string pc = p + "cylinder.";
+  schema.Real(pc + "length_m", &c->length_m, "m", Range::Positive(), "channel length");
+  schema.Real(pc + "height_m", &c->height_m, "m", Range::Positive(), "channel height");
+  schema.Real(pc + "centre_x_m", &c->centre_x_m, "m", Range::Positive(), "cylinder centre x");
+  schema.Real(pc + "centre_y_m", &c->centre_y_m, "m", Range::Positive(), "cylinder centre y");
+  schema.Real(pc + "diameter_m", &c->diameter_m, "m", Range::Positive(), "cylinder diameter");
+  schema.Integer(pc + "cells_around", &c->cells_around, Range::AtLeast(8),
+                 "quadrilaterals round the cylinder (a multiple of 4)");
+  schema.Integer(pc + "layers", &c->layers, Range::AtLeast(1),
+                 "quadrilateral layers in the ring round the cylinder");
+  schema.Real(pc + "ring_thickness_m", &c->ring_thickness_m, "m", Range::Positive(),
+              "radial thickness of the quadrilateral ring");
+  schema.Real(pc + "layer_growth", &c->layer_growth, "", Range::Closed(1.0, 2.0),
+              "ratio of successive layer thicknesses in the ring");
+  schema.Real(pc + "wake_size_m", &c->wake_size_m, "m", Range::Positive(),
+              "triangle size near the cylinder and in its wake");
+  schema.Real(pc + "wake_length_m", &c->wake_length_m, "m", Range::Positive(),
+              "length of the refined wake behind the cylinder centre");
+  schema.Real(pc + "far_size_m", &c->far_size_m, "m", Range::Positive(),
+              "triangle size away from the cylinder and its wake");
+}
+
+namespace {
+
+// Gmsh keeps one global model; this owns it for the duration of one mesh operation and turns
+// Gmsh's exceptions into panto::Error.
+class GmshSession {
+ public:
+  GmshSession() {
+    gmsh::initialize();
+    gmsh::option::setNumber("General.Terminal", 0);
+    gmsh::option::setNumber("General.Verbosity", 1);
+  }
+  ~GmshSession() { gmsh::finalize(); }
+  GmshSession(const GmshSession&) = delete;
+  GmshSession& operator=(const GmshSession&) = delete;
+};
+
+template <class F>
+auto CallGmsh(const std::string& what, F&& f) {
+  try {
+    return f();
+  } catch (const Error&) {
+    throw;
+  } catch (const std::exception& e) {
+    throw Error(what + ": Gmsh failed: " + e.what());
+  } catch (const std::string& e) {
+    throw Error(what + ": Gmsh failed: " + e);
+  } catch (...) {
+    std::string last;
+    try {
+      gmsh::logger::getLastError(last);
+    } catch (...) {
+    }
+    throw Error(what + ": Gmsh failed" + (last.empty() ? "" : ": " + last));
+  }
+}
+
+// The current Gmsh model's 2D linear elements and its named physical curves.
+MeshData ExtractModel(const std::string& source) {
+  MeshData data;
+  data.source = source;
+  std::vector<std::size_t> node_tags;
+  std::vector<double> coords, parametric;
+  gmsh::model::mesh::getNodes(node_tags, coords, parametric);
+  std::unordered_map<std::size_t, int> index;
+  index.reserve(node_tags.size());
+  for (size_t k = 0; k < node_tags.size(); ++k) {
+    index[node_tags[k]] = static_cast<int>(k);
+    data.nodes.emplace_back(coords[3 * k], coords[3 * k + 1]);
+  }
+  auto node = [&](std::size_t tag) {
+    const auto it = index.find(tag);
+    PANTO_CHECK(it != index.end(), source + ": an element refers to a missing node");
+    return it->second;
+  };
+  // Cells surface by surface: Gmsh orients each surface's cells with that surface, which may be
+  // clockwise, so each surface is turned counter-clockwise as a whole (a single cell against its
+  // surface is still caught as inverted by Mesh::Build).
+  gmsh::vectorpair surfaces;
+  gmsh::model::getEntities(surfaces, 2);
+  for (const auto& [dim, surface] : surfaces) {
+    std::vector<int> types;
+    std::vector<std::vector<std::size_t>> element_tags, element_nodes;
+    gmsh::model::mesh::getElements(types, element_tags, element_nodes, dim, surface);
+    const size_t first = data.cells.size();
+    double signed_area = 0;
+    for (size_t t = 0; t < types.size(); ++t) {
+      const int per = types[t] == 2 ? 3 : types[t] == 3 ? 4 : 0;
+      PANTO_CHECK(per > 0, source + ": 2D elements of Gmsh type " + std::to_string(types[t]) +
+                               " are not supported (only linear triangles and quadrilaterals)");
+      for (size_t e = 0; e + per <= element_nodes[t].size(); e += per) {
+        std::vector<int> cell;
+        for (int k = 0; k < per; ++k) cell.push_back(node(element_nodes[t][e + k]));
+        for (int k = 0; k < per; ++k) {
+          const Vec2& a = data.nodes[cell[k]];
+          const Vec2& b = data.nodes[cell[(k + 1) % per]];
+          signed_area += a.x() * b.y() - a.y() * b.x();
+        }
+        data.cells.push_back(cell);
+      }
+    }
+    if (signed_area < 0)
+      for (size_t c = first; c < data.cells.size(); ++c)
+        std::reverse(data.cells[c].begin(), data.cells[c].end());
+  }
+  gmsh::vectorpair groups;
+  gmsh::model::getPhysicalGroups(groups, 1);
+  for (const auto& [dim, tag] : groups) {
+    std::string name;
+    gmsh::model::getPhysicalName(dim, tag, name);
+    if (name.empty()) name = "group" + std::to_string(tag);
+    const int g = static_cast<int>(data.group_names.size());
+    data.group_names.push_back(name);
+    std::vector<int> curves;
+    gmsh::model::getEntitiesForPhysicalGroup(dim, tag, curves);
+    for (int curve : curves) {
+      std::vector<int> line_types;
+      std::vector<std::vector<std::size_t>> line_tags, line_nodes;
+      gmsh::model::mesh::getElements(line_types, line_tags, line_nodes, 1, curve);
+      for (size_t t = 0; t < line_types.size(); ++t) {
+        PANTO_CHECK(line_types[t] == 1, source + ": boundary elements of Gmsh type " +
+                                            std::to_string(line_types[t]) +
+                                            " are not supported (only 2-node lines)");
+        for (size_t e = 0; e + 2 <= line_nodes[t].size(); e += 2) {
+          data.edges.push_back({node(line_nodes[t][e]), node(line_nodes[t][e + 1])});
+          data.edge_groups.push_back(g);
+        }
+      }
+    }
+  }
+  PANTO_CHECK(!data.cells.empty(), source + ": the mesh has no 2D elements");
+  return data;
+}
+
+void AddNamedGroup(int dim, const std::vector<int>& tags, const std::string& name) {
+  const int group = gmsh::model::addPhysicalGroup(dim, tags);
+  gmsh::model::setPhysicalName(dim, group, name);
+}
+
+void BuildRectangle(const RectangleMeshOptions& r) {
+  namespace geo = gmsh::model::geo;
+  const double x0 = r.x0_m, y0 = r.y0_m, x1 = r.x0_m + r.length_m, y1 = r.y0_m + r.height_m;
+  const int p0 = geo::addPoint(x0, y0, 0), p1 = geo::addPoint(x1, y0, 0);
+  const int p2 = geo::addPoint(x1, y1, 0), p3 = geo::addPoint(x0, y1, 0);
+  const int bottom = geo::addLine(p0, p1), right = geo::addLine(p1, p2);
+  const int top = geo::addLine(p2, p3), left = geo::addLine(p3, p0);
+  const int loop = geo::addCurveLoop({bottom, right, top, left});
+  const int surface = geo::addPlaneSurface({loop});
+  geo::mesh::setTransfiniteCurve(bottom, r.cells_x + 1);
+  geo::mesh::setTransfiniteCurve(top, r.cells_x + 1);
+  geo::mesh::setTransfiniteCurve(left, r.cells_y + 1);
+  geo::mesh::setTransfiniteCurve(right, r.cells_y + 1);
+  geo::mesh::setTransfiniteSurface(surface, "AlternateLeft");
+  if (!r.triangles) geo::mesh::setRecombine(2, surface);
+  geo::synchronize();
+  AddNamedGroup(1, {left}, "left");
+  AddNamedGroup(1, {right}, "right");
+  AddNamedGroup(1, {bottom}, "bottom");
+  AddNamedGroup(1, {top}, "top");
+  AddNamedGroup(2, {surface}, "fluid");
+}
+
+void BuildCylinderChannel(const CylinderChannelOptions& c) {
+  namespace geo = gmsh::model::geo;
+  const double radius = 0.5 * c.diameter_m, outer = radius + c.ring_thickness_m;
+  const double cx = c.centre_x_m, cy = c.centre_y_m;
+  const double ring_spacing = 2 * std::numbers::pi * outer / c.cells_around;
+  const int centre = geo::addPoint(cx, cy, 0);
+  // Four points on each circle, at 45, 135, 225 and 315 degrees, so the ring's four blocks meet
+  // away from the stagnation and rear points.
+  int inner_pt[4], outer_pt[4];
+  for (int k = 0; k < 4; ++k) {
+    const double angle = std::numbers::pi * (0.25 + 0.5 * k);
+    inner_pt[k] = geo::addPoint(cx + radius * std::cos(angle), cy + radius * std::sin(angle), 0);
+    outer_pt[k] = geo::addPoint(cx + outer * std::cos(angle), cy + outer * std::sin(angle), 0,
+                                ring_spacing);
+  }
+  int inner_arc[4], outer_arc[4], spoke[4];
+  for (int k = 0; k < 4; ++k) {
+    inner_arc[k] = geo::addCircleArc(inner_pt[k], centre, inner_pt[(k + 1) % 4]);
+    outer_arc[k] = geo::addCircleArc(outer_pt[k], centre, outer_pt[(k + 1) % 4]);
+    spoke[k] = geo::addLine(inner_pt[k], outer_pt[k]);
+  }
+  const int per_quarter = c.cells_around / 4;
+  std::vector<int> blocks;
+  for (int k = 0; k < 4; ++k) {
+    geo::mesh::setTransfiniteCurve(inner_arc[k], per_quarter + 1);
+    geo::mesh::setTransfiniteCurve(outer_arc[k], per_quarter + 1);
+    geo::mesh::setTransfiniteCurve(spoke[k], c.layers + 1, "Progression", c.layer_growth);
+    const int loop = geo::addCurveLoop({inner_arc[k], spoke[(k + 1) % 4], -outer_arc[k], -spoke[k]});
+    const int block = geo::addPlaneSurface({loop});
+    geo::mesh::setTransfiniteSurface(block);
+    geo::mesh::setRecombine(2, block);
+    blocks.push_back(block);
+  }
+  const double L = c.length_m, H = c.height_m;
+  const int q0 = geo::addPoint(0, 0, 0, c.far_size_m), q1 = geo::addPoint(L, 0, 0, c.far_size_m);
+  const int q2 = geo::addPoint(L, H, 0, c.far_size_m), q3 = geo::addPoint(0, H, 0, c.far_size_m);
+  const int bottom = geo::addLine(q0, q1), outlet = geo::addLine(q1, q2);
+  const int top = geo::addLine(q2, q3), inlet = geo::addLine(q3, q0);
+  const int box = geo::addCurveLoop({bottom, outlet, top, inlet});
+  const int hole = geo::addCurveLoop({outer_arc[0], outer_arc[1], outer_arc[2], outer_arc[3]});
+  const int field_surface = geo::addPlaneSurface({box, hole});
+  geo::synchronize();
+
+  // Sizes: the wake box, and a band around the ring matching its outer spacing.
+  namespace field = gmsh::model::mesh::field;
+  const int wake = field::add("Box");
+  field::setNumber(wake, "VIn", c.wake_size_m);
+  field::setNumber(wake, "VOut", c.far_size_m);
+  field::setNumber(wake, "XMin", cx - 2 * outer);
+  field::setNumber(wake, "XMax", cx + c.wake_length_m);
+  field::setNumber(wake, "YMin", cy - 2.5 * c.diameter_m);
+  field::setNumber(wake, "YMax", cy + 2.5 * c.diameter_m);
+  field::setNumber(wake, "Thickness", 0.3 * c.diameter_m);
+  field::setAsBackgroundMesh(wake);
+  gmsh::option::setNumber("Mesh.MeshSizeExtendFromBoundary", 1);
+  gmsh::option::setNumber("Mesh.Algorithm", 6);  // Frontal-Delaunay: well-shaped triangles
+
+  AddNamedGroup(1, {inlet}, "inlet");
+  AddNamedGroup(1, {outlet}, "outlet");
+  AddNamedGroup(1, {bottom}, "bottom");
+  AddNamedGroup(1, {top}, "top");
+  AddNamedGroup(1, {inner_arc[0], inner_arc[1], inner_arc[2], inner_arc[3]}, "cylinder");
+  blocks.push_back(field_surface);
+  AddNamedGroup(2, blocks, "fluid");
+}
+
+}  // namespace
+
+MeshData MakeMeshData(const MeshOptions& options) {
+  std::string error;
+  PANTO_CHECK(options.IsValid(&error), error);
+  if (options.source == MeshSource::kFile) return ReadMshFile(options.file);
+  const std::string source = "generated " + NameOf(MeshSourceNames(), options.source) + " mesh";
+  GmshSession session;
+  return CallGmsh(source, [&] {
+    gmsh::model::add("panto");
+    if (options.source == MeshSource::kRectangle)
+      BuildRectangle(options.rectangle);
+    else
+      BuildCylinderChannel(options.cylinder);
+    gmsh::model::mesh::generate(2);
+    return ExtractModel(source);
+  });
+}
+
+MeshData ReadMshFile(const std::string& path) {
+  PANTO_CHECK(std::filesystem::is_regular_file(path), path + ": no such mesh file");
+  GmshSession session;
+  return CallGmsh(path, [&] {
+    gmsh::open(path);
+    MeshData data = ExtractModel(path);
+    PANTO_CHECK(!data.group_names.empty(),
+                path + ": the mesh has no physical curves; name every boundary curve with a "
+                       "physical group (inlet, outlet, wall names)");
+    return data;
+  });
+}
+
+void WriteMshFile(const MeshData& data, const std::string& path) {
+  GmshSession session;
+  const std::string temp = TempPathFor(path) + ".msh";  // Gmsh picks the format by extension
+  CallGmsh(path, [&] {
+    gmsh::model::add("panto");
+    gmsh::option::setNumber("Mesh.MshFileVersion", 4.1);
+    const int surface = gmsh::model::addDiscreteEntity(2);
+    std::vector<std::size_t> node_tags(data.nodes.size());
+    std::vector<double> coords;
+    for (size_t k = 0; k < data.nodes.size(); ++k) {
+      node_tags[k] = k + 1;
+      coords.insert(coords.end(), {data.nodes[k].x(), data.nodes[k].y(), 0.0});
+    }
+    gmsh::model::mesh::addNodes(2, surface, node_tags, coords);
+    std::size_t next = 1;
+    for (int per : {3, 4}) {
+      std::vector<std::size_t> tags, nodes;
+      for (const auto& cell : data.cells) {
+        if (static_cast<int>(cell.size()) != per) continue;
+        tags.push_back(next++);
+        for (int n : cell) nodes.push_back(static_cast<std::size_t>(n) + 1);
+      }
+      if (!tags.empty()) gmsh::model::mesh::addElementsByType(surface, per == 3 ? 2 : 3, tags, nodes);
+    }
+    for (size_t g = 0; g < data.group_names.size(); ++g) {
+      const int curve = gmsh::model::addDiscreteEntity(1);
+      std::vector<std::size_t> tags, nodes;
+      for (size_t e = 0; e < data.edges.size(); ++e) {
+        if (data.edge_groups[e] != static_cast<int>(g)) continue;
+        tags.push_back(next++);
+        nodes.push_back(static_cast<std::size_t>(data.edges[e][0]) + 1);
+        nodes.push_back(static_cast<std::size_t>(data.edges[e][1]) + 1);
+      }
+      if (!tags.empty()) gmsh::model::mesh::addElementsByType(curve, 1, tags, nodes);
+      AddNamedGroup(1, {curve}, data.group_names[g]);
+    }
+    AddNamedGroup(2, {surface}, "fluid");
+    gmsh::write(temp);
+  });
+  CommitRename(temp, path);
+}
+
+}  // namespace panto::flow

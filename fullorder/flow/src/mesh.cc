@@ -1,0 +1,309 @@
+#include "panto/flow/mesh.h"
+
+#include <algorithm>
+#include <cmath>
+#include <map>
+#include <numeric>
+#include <unordered_map>
+
+#include "panto/core/error.h"
+#include "panto/core/keys.h"
+
+namespace panto::flow {
+namespace {
+
+double Cross(const Vec2& a, const Vec2& b) { return a.x() * b.y() - a.y() * b.x(); }
+
+std::string PointText(const Vec2& p) { return "(" + FormatReal(p.x()) + ", " + FormatReal(p.y()) + ")"; }
+
+// Signed area of a polygon (positive when counter-clockwise).
+double SignedArea(const std::vector<Vec2>& nodes, const std::vector<int>& cell) {
+  double a = 0;
+  for (size_t k = 0; k < cell.size(); ++k)
+    a += Cross(nodes[cell[k]], nodes[cell[(k + 1) % cell.size()]]);
+  return 0.5 * a;
+}
+
+uint64_t EdgeKey(int a, int b) {
+  const auto lo = static_cast<uint64_t>(std::min(a, b)), hi = static_cast<uint64_t>(std::max(a, b));
+  return lo << 32 | hi;
+}
+
+struct RawFace {
+  int left, right;
+  int n0, n1;  // counter-clockwise in the left cell
+};
+
+}  // namespace
+
+Mesh Mesh::Build(const MeshData& data, const std::vector<PeriodicPair>& periodic) {
+  const std::string& src = data.source;
+  PANTO_CHECK(!data.cells.empty(), src + ": the mesh has no 2D cells");
+  PANTO_CHECK(data.edges.size() == data.edge_groups.size(),
+              src + ": boundary edges and their groups differ in number");
+  Mesh m;
+  m.source_ = src;
+  m.nodes_ = data.nodes;
+  const int n_nodes = static_cast<int>(data.nodes.size());
+  const int n_cells = static_cast<int>(data.cells.size());
+
+  // Orientation: Gmsh writes every cell of a surface with the surface's orientation, which may be
+  // clockwise. The majority sets it; a cell against the majority is inverted.
+  std::vector<double> signed_area(n_cells);
+  int clockwise = 0;
+  for (int c = 0; c < n_cells; ++c) {
+    const auto& cell = data.cells[c];
+    PANTO_CHECK(cell.size() == 3 || cell.size() == 4,
+                src + ": cell " + std::to_string(c) + " has " + std::to_string(cell.size()) +
+                    " nodes; only triangles and quadrilaterals are supported");
+    for (int n : cell)
+      PANTO_CHECK(n >= 0 && n < n_nodes,
+                  src + ": cell " + std::to_string(c) + " refers to node " + std::to_string(n) +
+                      " of " + std::to_string(n_nodes));
+    signed_area[c] = SignedArea(data.nodes, cell);
+    if (signed_area[c] < 0) ++clockwise;
+  }
+  const double sign = 2 * clockwise > n_cells ? -1.0 : 1.0;
+
+  m.cell_node_offsets_.assign(1, 0);
+  m.cell_area_.resize(n_cells);
+  m.cell_centroid_.resize(n_cells);
+  for (int c = 0; c < n_cells; ++c) {
+    std::vector<int> cell = data.cells[c];
+    if (sign < 0) std::reverse(cell.begin(), cell.end());
+    const double area = sign * signed_area[c];
+    const Vec2 at = data.nodes[cell[0]];
+    PANTO_CHECK(area > 0, src + ": cell " + std::to_string(c) + " near " + PointText(at) +
+                              (area == 0 ? " has zero area" : " is inverted (signed area " +
+                                                                  FormatReal(area) + " m^2)"));
+    // Every corner must turn the same way, or a quadrilateral is a bow-tie or an arrowhead.
+    for (size_t k = 0; k < cell.size(); ++k) {
+      const Vec2& a = data.nodes[cell[k]];
+      const Vec2& b = data.nodes[cell[(k + 1) % cell.size()]];
+      const Vec2& d = data.nodes[cell[(k + 2) % cell.size()]];
+      PANTO_CHECK(Cross(b - a, d - b) > 0, src + ": cell " + std::to_string(c) + " near " +
+                                               PointText(at) +
+                                               " is not convex (a corner turns the wrong way)");
+    }
+    m.cell_nodes_.insert(m.cell_nodes_.end(), cell.begin(), cell.end());
+    m.cell_node_offsets_.push_back(static_cast<int>(m.cell_nodes_.size()));
+  }
+
+  // Faces from shared edges.
+  std::unordered_map<uint64_t, int> edge_to_face;
+  edge_to_face.reserve(static_cast<size_t>(n_cells) * 2);
+  std::vector<RawFace> raw;
+  raw.reserve(static_cast<size_t>(n_cells) * 2);
+  for (int c = 0; c < n_cells; ++c) {
+    const int* nodes = m.cell_nodes_begin(c);
+    const int count = m.cell_node_count(c);
+    for (int k = 0; k < count; ++k) {
+      const int a = nodes[k], b = nodes[(k + 1) % count];
+      const auto [it, inserted] = edge_to_face.try_emplace(EdgeKey(a, b), static_cast<int>(raw.size()));
+      if (inserted) {
+        raw.push_back({c, -1, a, b});
+      } else {
+        RawFace& f = raw[it->second];
+        PANTO_CHECK(f.right < 0, src + ": the edge " + PointText(data.nodes[a]) + "-" +
+                                     PointText(data.nodes[b]) + " is shared by more than two cells");
+        PANTO_CHECK(f.n0 == b && f.n1 == a,
+                    src + ": cells " + std::to_string(f.left) + " and " + std::to_string(c) +
+                        " overlap (their shared edge runs the same way in both)");
+        f.right = c;
+      }
+    }
+  }
+
+  // Boundary faces get the group of their edge in the file.
+  std::vector<int> face_group(raw.size(), -1);
+  for (size_t e = 0; e < data.edges.size(); ++e) {
+    const auto it = edge_to_face.find(EdgeKey(data.edges[e][0], data.edges[e][1]));
+    if (it == edge_to_face.end() || raw[it->second].right >= 0) continue;  // an internal line
+    face_group[it->second] = data.edge_groups[e];
+  }
+  int unnamed = 0;
+  Vec2 unnamed_at(0, 0);
+  for (size_t f = 0; f < raw.size(); ++f) {
+    if (raw[f].right < 0 && face_group[f] < 0) {
+      if (unnamed++ == 0) unnamed_at = 0.5 * (data.nodes[raw[f].n0] + data.nodes[raw[f].n1]);
+    }
+  }
+  PANTO_CHECK(unnamed == 0, src + ": " + std::to_string(unnamed) +
+                                " boundary edges belong to no named boundary group (the first near " +
+                                PointText(unnamed_at) +
+                                "); give every boundary curve a physical group");
+
+  // Periodic pairs: match the faces of the two groups under the translation between them and
+  // snap the second group's nodes onto the first's, translated. Generators place the nodes of
+  // opposite sides independently (Gmsh to about 1e-11), and without the snap the cells on one
+  // side would not quite close, which a uniform flow would notice.
+  std::vector<bool> glued(data.group_names.size(), false);
+  std::vector<std::array<int, 2>> periodic_faces;  // (face of first, face of second)
+  std::vector<Vec2> periodic_shift;                // per pair in periodic_faces
+  auto group_index = [&](const std::string& name) {
+    const auto it = std::find(data.group_names.begin(), data.group_names.end(), name);
+    PANTO_CHECK(it != data.group_names.end(),
+                src + ": periodic group '" + name + "' is not a boundary group of the mesh");
+    return static_cast<int>(it - data.group_names.begin());
+  };
+  auto mid = [&](int f) { return Vec2(0.5 * (m.nodes_[raw[f].n0] + m.nodes_[raw[f].n1])); };
+  for (const PeriodicPair& pair : periodic) {
+    const int ga = group_index(pair.first), gb = group_index(pair.second);
+    PANTO_CHECK(ga != gb && !glued[ga] && !glued[gb],
+                src + ": periodic pair " + pair.first + "/" + pair.second + " repeats a group");
+    std::vector<int> fa, fb;
+    Vec2 ca(0, 0), cb(0, 0);
+    double extent = 0;
+    for (size_t f = 0; f < raw.size(); ++f) {
+      if (raw[f].right >= 0) continue;
+      extent = std::max(extent, (m.nodes_[raw[f].n0] - m.nodes_[raw[f].n1]).norm());
+      if (face_group[f] == ga) fa.push_back(static_cast<int>(f)), ca += mid(static_cast<int>(f));
+      if (face_group[f] == gb) fb.push_back(static_cast<int>(f)), cb += mid(static_cast<int>(f));
+    }
+    PANTO_CHECK(!fa.empty() && fa.size() == fb.size(),
+                src + ": periodic groups " + pair.first + " (" + std::to_string(fa.size()) +
+                    " faces) and " + pair.second + " (" + std::to_string(fb.size()) +
+                    " faces) do not match");
+    const Vec2 shift = cb / static_cast<double>(fb.size()) - ca / static_cast<double>(fa.size());
+    // Match by position along the groups.
+    std::multimap<double, int> by_position;
+    const Vec2 along = (m.nodes_[raw[fa[0]].n1] - m.nodes_[raw[fa[0]].n0]).normalized();
+    for (int f : fb) by_position.emplace((mid(f) - shift).dot(along), f);
+    const double tolerance = 1e-6 * extent;
+    for (int f : fa) {
+      auto it = by_position.lower_bound(mid(f).dot(along) - tolerance);
+      const bool found = it != by_position.end() && (mid(it->second) - shift - mid(f)).norm() < tolerance;
+      PANTO_CHECK(found, src + ": the face of periodic group " + pair.first + " at " +
+                             PointText(mid(f)) + " has no partner in " + pair.second +
+                             " (the groups' nodes must match under a translation)");
+      const int g = it->second;
+      PANTO_CHECK(raw[g].left != raw[f].left,
+                  src + ": periodic groups " + pair.first + "/" + pair.second +
+                      " are one cell apart; a periodic direction needs at least two cells");
+      for (int node : {raw[g].n0, raw[g].n1}) {
+        const Vec2 a0 = m.nodes_[raw[f].n0] + shift, a1 = m.nodes_[raw[f].n1] + shift;
+        m.nodes_[node] = (m.nodes_[node] - a0).norm() < (m.nodes_[node] - a1).norm() ? a0 : a1;
+      }
+      periodic_faces.push_back({f, g});
+      periodic_shift.push_back(shift);
+      by_position.erase(it);
+    }
+    glued[ga] = glued[gb] = true;
+  }
+
+  // Cell geometry, from the (snapped) nodes.
+  for (int c = 0; c < n_cells; ++c) {
+    const int* nodes = m.cell_nodes_begin(c);
+    const int count = m.cell_node_count(c);
+    double area = 0;
+    Vec2 centroid(0, 0);  // of the polygon: exact for any simple polygon
+    for (int k = 0; k < count; ++k) {
+      const Vec2& a = m.nodes_[nodes[k]];
+      const Vec2& b = m.nodes_[nodes[(k + 1) % count]];
+      area += 0.5 * Cross(a, b);
+      centroid += (a + b) * Cross(a, b);
+    }
+    m.cell_area_[c] = area;
+    m.cell_centroid_[c] = centroid / (6.0 * area);
+  }
+
+  auto make_face = [&](const RawFace& r, int group) {
+    Face f;
+    f.left = r.left;
+    f.right = r.right;
+    f.group = group;
+    f.nodes = {r.n0, r.n1};
+    const Vec2 a = m.nodes_[r.n0], b = m.nodes_[r.n1];
+    const Vec2 t = b - a;
+    f.length = t.norm();
+    PANTO_CHECK(f.length > 0, src + ": zero-length edge at " + PointText(a));
+    f.normal = Vec2(t.y(), -t.x()) / f.length;  // outward of a counter-clockwise left cell
+    f.centroid = 0.5 * (a + b);
+    f.from_left = f.centroid - m.cell_centroid_[r.left];
+    if (r.right >= 0) f.from_right = f.centroid - m.cell_centroid_[r.right];
+    return f;
+  };
+
+  // Interior faces, then the periodic ones seen through their translation.
+  for (size_t f = 0; f < raw.size(); ++f)
+    if (raw[f].right >= 0) m.faces_.push_back(make_face(raw[f], -1));
+  for (size_t k = 0; k < periodic_faces.size(); ++k) {
+    Face face = make_face(raw[periodic_faces[k][0]], -1);
+    face.right = raw[periodic_faces[k][1]].left;
+    face.from_right = face.centroid - (m.cell_centroid_[face.right] - periodic_shift[k]);
+    m.faces_.push_back(face);
+  }
+  m.num_interior_faces_ = static_cast<int>(m.faces_.size());
+
+  // Boundary faces, group by group.
+  for (size_t g = 0; g < data.group_names.size(); ++g) {
+    if (glued[g]) continue;
+    BoundaryGroup group{data.group_names[g], static_cast<int>(m.faces_.size()), 0};
+    const int index = static_cast<int>(m.groups_.size());
+    for (size_t f = 0; f < raw.size(); ++f)
+      if (raw[f].right < 0 && face_group[f] == static_cast<int>(g))
+        m.faces_.push_back(make_face(raw[f], index));
+    group.end_face = static_cast<int>(m.faces_.size());
+    if (group.end_face > group.first_face) m.groups_.push_back(group);
+  }
+
+  // Cell -> faces.
+  std::vector<int> count(n_cells, 0);
+  for (const Face& f : m.faces_) {
+    ++count[f.left];
+    if (f.right >= 0) ++count[f.right];
+  }
+  m.cell_face_offsets_.assign(n_cells + 1, 0);
+  std::partial_sum(count.begin(), count.end(), m.cell_face_offsets_.begin() + 1);
+  m.cell_faces_.resize(m.cell_face_offsets_.back());
+  std::vector<int> fill(m.cell_face_offsets_.begin(), m.cell_face_offsets_.end() - 1);
+  for (int f = 0; f < m.num_faces(); ++f) {
+    m.cell_faces_[fill[m.faces_[f].left]++] = f;
+    if (m.faces_[f].right >= 0) m.cell_faces_[fill[m.faces_[f].right]++] = f;
+  }
+  return m;
+}
+
+int Mesh::FindGroup(const std::string& name) const {
+  for (size_t g = 0; g < groups_.size(); ++g)
+    if (groups_[g].name == name) return static_cast<int>(g);
+  return -1;
+}
+
+int Mesh::FindCell(const Vec2& point) const {
+  for (int c = 0; c < num_cells(); ++c) {
+    const int* nodes = cell_nodes_begin(c);
+    const int count = cell_node_count(c);
+    bool inside = true;
+    for (int k = 0; k < count && inside; ++k) {
+      const Vec2& a = nodes_[nodes[k]];
+      const Vec2& b = nodes_[nodes[(k + 1) % count]];
+      inside = Cross(b - a, point - a) >= 0;
+    }
+    if (inside) return c;
+  }
+  return -1;
+}
+
+double Mesh::min_cell_area() const {
+  return *std::min_element(cell_area_.begin(), cell_area_.end());
+}
+
+double Mesh::total_area() const { return std::accumulate(cell_area_.begin(), cell_area_.end(), 0.0); }
+
+int Mesh::num_triangles() const {
+  int n = 0;
+  for (int c = 0; c < num_cells(); ++c) n += cell_node_count(c) == 3;
+  return n;
+}
+
+std::string Mesh::Describe() const {
+  std::string s = std::to_string(num_cells()) + " cells (" + std::to_string(num_triangles()) +
+                  " triangles, " + std::to_string(num_quadrilaterals()) + " quadrilaterals), " +
+                  std::to_string(num_faces()) + " faces; boundary groups:";
+  for (const auto& g : groups_)
+    s += " " + g.name + " " + std::to_string(g.end_face - g.first_face);
+  return s;
+}
+
+}  // namespace panto::flow

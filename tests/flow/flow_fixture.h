@@ -1,0 +1,72 @@
+// Helpers shared by the flow solver's tests: meshes, uniform states, error norms.
+#pragma once
+
+#include <cmath>
+#include <random>
+#include <string>
+#include <vector>
+
+#include "panto/flow/flow_solver.h"
+#include "panto/flow/gmsh_mesh.h"
+
+namespace panto::flow::testing {
+
+// A Gmsh-generated rectangle.
+inline MeshData Rectangle(double length, double height, int nx, int ny, bool triangles,
+                          double x0 = 0, double y0 = 0) {
+  MeshOptions o;
+  o.source = MeshSource::kRectangle;
+  o.rectangle = {x0, y0, length, height, nx, ny, triangles};
+  return MakeMeshData(o);
+}
+
+// Moves every interior node by up to `fraction` of the local spacing h in each direction, with a
+// fixed seed: a distorted mesh that is still valid.
+inline void Distort(MeshData& data, double h, double fraction, unsigned seed = 7) {
+  std::vector<bool> on_boundary(data.nodes.size(), false);
+  for (const auto& e : data.edges) on_boundary[e[0]] = on_boundary[e[1]] = true;
+  std::mt19937 rng(seed);
+  std::uniform_real_distribution<double> d(-fraction * h, fraction * h);
+  for (size_t k = 0; k < data.nodes.size(); ++k)
+    if (!on_boundary[k]) data.nodes[k] += Vec2(d(rng), d(rng));
+}
+
+// Splits every other quadrilateral into two triangles: a mixed mesh.
+inline void SplitHalfTheQuads(MeshData& data) {
+  std::vector<std::vector<int>> cells;
+  for (size_t c = 0; c < data.cells.size(); ++c) {
+    const auto& q = data.cells[c];
+    if (q.size() == 4 && c % 2 == 0) {
+      cells.push_back({q[0], q[1], q[2]});
+      cells.push_back({q[0], q[2], q[3]});
+    } else {
+      cells.push_back(q);
+    }
+  }
+  data.cells = std::move(cells);
+}
+
+inline StateFunction Uniform(const State& w) {
+  return [w](const Vec2&, double) { return w; };
+}
+
+// Non-dimensional air: R = 1, so T = p / rho.
+inline FlowOptions NonDimensional(double viscosity) {
+  FlowOptions o;
+  o.gas.gas_constant_j_per_kg_k = 1.0;
+  o.gas.viscosity_law = ViscosityLaw::kConstant;
+  o.gas.viscosity_pa_s = viscosity;
+  o.reference = {1.0, 1.0, 1.0, std::sqrt(1.4), 1.0};
+  return o;
+}
+
+inline BoundaryCondition Condition(const std::string& group, BoundaryKind kind,
+                                   StateFunction state = {}) {
+  BoundaryCondition bc;
+  bc.group = group;
+  bc.kind = kind;
+  bc.state = std::move(state);
+  return bc;
+}
+
+}  // namespace panto::flow::testing

@@ -1,0 +1,140 @@
+// The flow solver's first rungs: free-stream preservation on a distorted mixed mesh, Sod's
+// shock tube against the exact solution, reproducibility across thread counts.
+#include <gtest/gtest.h>
+
+#include <cmath>
+
+#include "flow_fixture.h"
+#include "panto/tunnel/quasi1d.h"
+
+namespace panto::flow {
+namespace {
+
+using testing::Condition;
+using testing::Uniform;
+
+// Round-off: the residual of a uniform state is a sum of cancelling face fluxes of size p S.
+constexpr double kFreeStreamTolerance = 1e-12;
+
+double MaxDeviation(const FlowSolver& s, const State& u_inf) {
+  const State scale(1.0, std::sqrt(1.4), std::sqrt(1.4), 1.0 / 0.4 + 1.0);
+  double worst = 0;
+  for (int c = 0; c < s.mesh().num_cells(); ++c)
+    worst = std::max(worst, ((s.conservative().col(c) - u_inf).cwiseQuotient(scale)).cwiseAbs().maxCoeff());
+  return worst;
+}
+
+TEST(FlowFreeStream, PreservedOnADistortedMixedMesh) {
+  MeshData data = testing::Rectangle(1.0, 1.0, 16, 16, false);
+  testing::SplitHalfTheQuads(data);
+  testing::Distort(data, 1.0 / 16, 0.3);
+  const Mesh mesh = Mesh::Build(data);
+  const State w_inf(1.0, 0.3, 0.1, 1.0);  // Mach 0.27, oblique
+  const State u_inf = ToConservative(w_inf, 1.4);
+  for (TimeScheme scheme : {TimeScheme::kDualTimeBdf2, TimeScheme::kExplicitRk3}) {
+    for (LimiterKind limiter : {LimiterKind::kNone, LimiterKind::kVenkatakrishnan}) {
+      FlowOptions o = testing::NonDimensional(1e-3);
+      o.time.scheme = scheme;
+      o.numerics.limiter = limiter;
+      o.time.max_inner = 5;
+      std::vector<BoundaryCondition> bcs;
+      for (const char* g : {"left", "right", "bottom", "top"})
+        bcs.push_back(Condition(g, BoundaryKind::kFarfield, Uniform(w_inf)));
+      FlowSolver s(mesh, o, bcs);
+      s.Initialize(Uniform(w_inf));
+      const double dt = scheme == TimeScheme::kExplicitRk3 ? s.StableTimeStep(0.8) : 0.05;
+      for (int k = 0; k < 20; ++k) ASSERT_FALSE(s.Step(dt).failed);
+      const double deviation = MaxDeviation(s, u_inf);
+      std::printf("free stream, %s, limiter %s: max deviation %.3g (tolerance %.0e)\n",
+                  NameOf(TimeSchemeNames(), scheme).c_str(),
+                  NameOf(LimiterNames(), limiter).c_str(), deviation, kFreeStreamTolerance);
+      EXPECT_LT(deviation, kFreeStreamTolerance);
+    }
+  }
+}
+
+TEST(FlowFreeStream, PreservedThroughPeriodicFaces) {
+  MeshData data = testing::Rectangle(1.0, 1.0, 12, 12, true);
+  testing::Distort(data, 1.0 / 12, 0.25);
+  const Mesh mesh = Mesh::Build(data, {{"left", "right"}, {"bottom", "top"}});
+  const State w_inf(1.0, 0.5, -0.2, 1.0);
+  FlowOptions o = testing::NonDimensional(0.0);
+  o.time.scheme = TimeScheme::kExplicitRk3;
+  FlowSolver s(mesh, o, {});
+  s.Initialize(Uniform(w_inf));
+  const double dt = s.StableTimeStep(0.8);
+  for (int k = 0; k < 30; ++k) ASSERT_FALSE(s.Step(dt).failed);
+  EXPECT_LT(MaxDeviation(s, ToConservative(w_inf, 1.4)), kFreeStreamTolerance);
+}
+
+// Sod's problem along a channel of slip walls: density against the exact Riemann solution.
+double SodL1(int nx, bool triangles, LimiterKind limiter) {
+  const Mesh mesh = Mesh::Build(testing::Rectangle(1.0, 0.05, nx, 2, triangles));
+  FlowOptions o = testing::NonDimensional(0.0);
+  o.time.scheme = TimeScheme::kExplicitRk3;
+  o.numerics.limiter = limiter;
+  o.reference.length_m = 0.05;
+  std::vector<BoundaryCondition> bcs;
+  for (const char* g : {"left", "right", "bottom", "top"})
+    bcs.push_back(Condition(g, BoundaryKind::kSlip));
+  FlowSolver s(mesh, o, bcs);
+  s.Initialize([](const Vec2& x, double) {
+    return x.x() < 0.5 ? State(1.0, 0, 0, 1.0) : State(0.125, 0, 0, 0.1);
+  });
+  const double t_end = 0.2;
+  while (s.time() < t_end - 1e-12) {
+    const double dt = std::min(s.StableTimeStep(0.6), t_end - s.time());
+    const StepReport r = s.Step(dt);
+    EXPECT_FALSE(r.failed) << r.message;
+    if (r.failed) return 1.0;
+  }
+  double l1 = 0, area = 0;
+  for (int c = 0; c < mesh.num_cells(); ++c) {
+    double rho, u, p;
+    ExactRiemann(1.4, 1.0, 0.0, 1.0, 0.125, 0.0, 0.1, (mesh.cell_centroid(c).x() - 0.5) / t_end,
+                 &rho, &u, &p);
+    l1 += std::abs(s.conservative()(0, c) - rho) * mesh.cell_area(c);
+    area += mesh.cell_area(c);
+  }
+  return l1 / area;
+}
+
+TEST(FlowSod, DensityAgainstTheExactSolution) {
+  // Second-order limited schemes give L1(rho) of 2e-3 to 4e-3 at 200 cells across; triangles
+  // (two per square, diagonals alternating) add dissipation across the diagonals.
+  constexpr double kL1At200 = 4.5e-3, kL1TrianglesAt200 = 8e-3;
+  const double quads = SodL1(200, false, LimiterKind::kVenkatakrishnan);
+  const double tris = SodL1(200, true, LimiterKind::kVenkatakrishnan);
+  const double bj = SodL1(200, false, LimiterKind::kBarthJespersen);
+  const double coarse = SodL1(100, false, LimiterKind::kVenkatakrishnan);
+  std::printf("Sod L1(rho): 200 quads %.4g, 200 triangle columns %.4g, Barth-Jespersen %.4g, "
+              "100 quads %.4g (bounds %.1e, triangles %.1e); ratio 100/200 = %.2f\n",
+              quads, tris, bj, coarse, kL1At200, kL1TrianglesAt200, coarse / quads);
+  EXPECT_LT(quads, kL1At200);
+  EXPECT_LT(tris, kL1TrianglesAt200);
+  EXPECT_LT(bj, kL1At200);
+  // Discontinuities converge at first order or a little less: halving h must cut the error.
+  EXPECT_GT(coarse / quads, 1.4);
+}
+
+TEST(FlowParallel, ResultsIndependentOfTheThreadCount) {
+  MeshData data = testing::Rectangle(1.0, 1.0, 20, 20, true);
+  testing::Distort(data, 0.05, 0.2);
+  const Mesh mesh = Mesh::Build(data, {{"left", "right"}, {"bottom", "top"}});
+  Eigen::Matrix4Xd result[2];
+  for (int threads : {1, 2}) {
+    FlowOptions o = testing::NonDimensional(1e-3);
+    o.time.threads = threads;
+    FlowSolver s(mesh, o, {});
+    s.Initialize([](const Vec2& x, double) {
+      return State(1.0, 0.2 + 0.1 * std::sin(6.283 * x.y()), 0.1 * std::cos(6.283 * x.x()),
+                   1.0);
+    });
+    for (int k = 0; k < 5; ++k) ASSERT_FALSE(s.Step(0.02).failed);
+    result[threads - 1] = s.conservative();
+  }
+  EXPECT_EQ((result[0] - result[1]).cwiseAbs().maxCoeff(), 0.0);
+}
+
+}  // namespace
+}  // namespace panto::flow

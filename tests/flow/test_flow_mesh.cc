@@ -1,0 +1,149 @@
+// The mesh: geometry against exact values, Gmsh generation and .msh round trips, and the
+// refusals of bad meshes.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <filesystem>
+#include <numbers>
+
+#include "flow_fixture.h"
+#include "panto/core/error.h"
+#include "panto/flow/mesh.h"
+
+namespace panto::flow {
+namespace {
+
+using testing::Rectangle;
+
+TEST(FlowMesh, RectangleGeometryIsExact) {
+  for (bool triangles : {false, true}) {
+    const Mesh m = Mesh::Build(Rectangle(2.0, 0.5, 8, 4, triangles));
+    EXPECT_EQ(m.num_cells(), triangles ? 64 : 32);
+    EXPECT_NEAR(m.total_area(), 1.0, 1e-14);
+    // Every cell is closed: the sum of its outward normals times lengths vanishes.
+    std::vector<Vec2> closure(m.num_cells(), Vec2::Zero());
+    for (const Face& f : m.faces()) {
+      closure[f.left] += f.normal * f.length;
+      if (f.right >= 0) closure[f.right] -= f.normal * f.length;
+    }
+    for (const Vec2& c : closure) EXPECT_LT(c.norm(), 1e-14);
+    ASSERT_EQ(m.groups().size(), 4u);
+    for (const auto& g : m.groups()) {
+      double length = 0;
+      for (int f = g.first_face; f < g.end_face; ++f) length += m.face(f).length;
+      const double expected = (g.name == "left" || g.name == "right") ? 0.5 : 2.0;
+      EXPECT_NEAR(length, expected, 1e-14) << g.name;
+    }
+  }
+}
+
+TEST(FlowMesh, PeriodicPairsBecomeInteriorFaces) {
+  const Mesh m = Mesh::Build(Rectangle(1.0, 1.0, 4, 3, false),
+                             {{"left", "right"}, {"bottom", "top"}});
+  EXPECT_TRUE(m.groups().empty());
+  EXPECT_EQ(m.num_faces(), m.num_interior_faces());
+  // On a torus every cell of a quadrilateral grid has four neighbours.
+  for (int c = 0; c < m.num_cells(); ++c) EXPECT_EQ(m.cell_face_count(c), 4);
+  // The right cell seen through the translation is one spacing away.
+  for (const Face& f : m.faces()) {
+    const Vec2 d = f.from_left - f.from_right;
+    EXPECT_NEAR(std::abs(d.dot(f.normal)), std::abs(f.normal.x()) > 0.5 ? 0.25 : 1.0 / 3.0,
+                1e-12);
+  }
+}
+
+TEST(FlowMesh, CylinderChannelHasItsGroupsAndArea) {
+  MeshOptions o;
+  o.source = MeshSource::kCylinderChannel;
+  o.cylinder.wake_size_m = 0.02;
+  o.cylinder.far_size_m = 0.04;
+  o.cylinder.cells_around = 64;
+  o.cylinder.layers = 6;
+  const Mesh m = Mesh::Build(MakeMeshData(o));
+  const double exact = 2.2 * 0.41 - std::numbers::pi * 0.05 * 0.05;
+  // The polygonal cylinder of 64 sides lacks (1 - sin(2 pi/64)/(2 pi/64)) of the disc.
+  const double polygon_defect = std::numbers::pi * 0.0025 *
+                                (1 - std::sin(2 * std::numbers::pi / 64) / (2 * std::numbers::pi / 64));
+  EXPECT_NEAR(m.total_area(), exact + polygon_defect, 1e-10);
+  for (const char* g : {"inlet", "outlet", "bottom", "top", "cylinder"}) EXPECT_GE(m.FindGroup(g), 0) << g;
+  EXPECT_EQ(m.face(m.groups()[m.FindGroup("cylinder")].first_face).length > 0, true);
+  EXPECT_EQ(m.groups()[m.FindGroup("cylinder")].end_face - m.groups()[m.FindGroup("cylinder")].first_face, 64);
+  EXPECT_EQ(m.num_quadrilaterals(), 64 * 6);
+}
+
+TEST(FlowMesh, MshFileRoundTrip) {
+  MeshData data = Rectangle(1.0, 1.0, 5, 4, false);
+  testing::SplitHalfTheQuads(data);
+  const std::string path = (std::filesystem::temp_directory_path() / "panto_roundtrip.msh").string();
+  WriteMshFile(data, path);
+  const MeshData back = ReadMshFile(path);
+  const Mesh a = Mesh::Build(data), b = Mesh::Build(back);
+  EXPECT_EQ(a.num_cells(), b.num_cells());
+  EXPECT_EQ(a.num_triangles(), b.num_triangles());
+  EXPECT_EQ(a.num_faces(), b.num_faces());
+  ASSERT_EQ(a.groups().size(), b.groups().size());
+  for (size_t g = 0; g < a.groups().size(); ++g) {
+    EXPECT_EQ(a.groups()[g].name, b.groups()[g].name);
+    EXPECT_EQ(a.groups()[g].end_face - a.groups()[g].first_face,
+              b.groups()[g].end_face - b.groups()[g].first_face);
+  }
+  EXPECT_NEAR(a.total_area(), b.total_area(), 1e-14);
+  std::filesystem::remove(path);
+}
+
+void ExpectError(const std::function<void()>& f, const std::string& fragment) {
+  try {
+    f();
+    ADD_FAILURE() << "no error; expected one containing '" << fragment << "'";
+  } catch (const Error& e) {
+    EXPECT_NE(std::string(e.what()).find(fragment), std::string::npos) << e.what();
+  }
+}
+
+TEST(FlowMesh, BadMeshesAreRefused) {
+  MeshData missing = Rectangle(1.0, 1.0, 3, 3, false);
+  // Drop the group of the top edges: those boundary edges are in no group.
+  for (size_t e = missing.edges.size(); e-- > 0;) {
+    if (missing.group_names[missing.edge_groups[e]] == "top") {
+      missing.edges.erase(missing.edges.begin() + static_cast<long>(e));
+      missing.edge_groups.erase(missing.edge_groups.begin() + static_cast<long>(e));
+    }
+  }
+  ExpectError([&] { Mesh::Build(missing); }, "belong to no named boundary group");
+
+  MeshData inverted = Rectangle(1.0, 1.0, 3, 3, false);
+  std::swap(inverted.cells[4][1], inverted.cells[4][3]);
+  ExpectError([&] { Mesh::Build(inverted); }, "is inverted");
+
+  MeshData bowtie = Rectangle(1.0, 1.0, 3, 3, false);
+  std::swap(bowtie.cells[4][1], bowtie.cells[4][2]);
+  ExpectError([&] { Mesh::Build(bowtie); }, "cell 4");
+
+  ExpectError([] { ReadMshFile("/nonexistent/mesh.msh"); }, "no such mesh file");
+  ExpectError([] { Mesh::Build(Rectangle(1.0, 1.0, 3, 3, false), {{"left", "bottom"}}); },
+              "no partner");
+}
+
+TEST(FlowMesh, BoundaryConditionsMustMatchTheGroups) {
+  const Mesh m = Mesh::Build(Rectangle(1.0, 1.0, 3, 3, false));
+  const FlowOptions o = testing::NonDimensional(0.0);
+  using testing::Condition;
+  std::vector<BoundaryCondition> three = {Condition("left", BoundaryKind::kSlip),
+                                          Condition("right", BoundaryKind::kSlip),
+                                          Condition("bottom", BoundaryKind::kSlip)};
+  ExpectError([&] { FlowSolver(m, o, three); }, "'top' of the mesh");
+  auto wrong = three;
+  wrong.push_back(Condition("lid", BoundaryKind::kSlip));
+  ExpectError([&] { FlowSolver(m, o, wrong); }, "no such boundary group");
+  auto stateless = three;
+  stateless.push_back(Condition("top", BoundaryKind::kFarfield));
+  ExpectError([&] { FlowSolver(m, o, stateless); }, "needs an outside state");
+  FlowOptions negative = o;
+  negative.gas.viscosity_pa_s = -1e-3;
+  auto good = three;
+  good.push_back(Condition("top", BoundaryKind::kSlip));
+  ExpectError([&] { FlowSolver(m, negative, good); }, "flow.gas.viscosity_pa_s = -0.001");
+}
+
+}  // namespace
+}  // namespace panto::flow
