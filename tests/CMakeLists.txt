@@ -56,4 +56,4 @@ set_tests_properties(cli.run_examples PROPERTIES LABELS cli)
 panto_gtest(flow_tests
   flow/test_flow_mesh.cc
   flow/test_flow_basic.cc
-  flow/test_scratch.cc)
+  flow/test_flow_convergence.cc)

@@ -196,6 +196,7 @@ FlowSolver::FlowSolver(const Mesh& mesh, const FlowOptions& options,
   gradient_.assign(nc, Mat24::Zero());
   spectral_.assign(nf, 0.0);
   spectral_sum_.assign(nc, 0.0);
+  spectral_boundary_.assign(nc, 0.0);
   force_p_.assign(nb, Vec2::Zero());
   force_v_.assign(nb, Vec2::Zero());
   norm_terms_.assign(nc, 0.0);
@@ -558,16 +559,21 @@ void FlowSolver::ComputeSpectralRadii() {
       spectral_[fi] =
           radius(w, f.normal, std::abs((f.from_left - f.from_right).dot(f.normal))) * f.length;
     } else {
+      // Half a cell from the centre to the face: the viscous term 2 nu / (2 d) = nu / d.
       spectral_[fi] =
           radius(w_.col(f.left), f.normal, 2 * std::abs(f.from_left.dot(f.normal))) * f.length;
     }
   }
 #pragma omp parallel for num_threads(threads_) schedule(static)
   for (int c = 0; c < nc; ++c) {
-    double sum = 0;
+    double sum = 0, boundary = 0;
     const int* faces = mesh_.cell_faces_begin(c);
-    for (int k = 0; k < mesh_.cell_face_count(c); ++k) sum += spectral_[faces[k]];
+    for (int k = 0; k < mesh_.cell_face_count(c); ++k) {
+      sum += spectral_[faces[k]];
+      if (faces[k] >= ni) boundary += spectral_[faces[k]];
+    }
     spectral_sum_[c] = sum;
+    spectral_boundary_[c] = boundary;
   }
 }
 
@@ -677,8 +683,10 @@ StepReport FlowSolver::StepDualTime(double dt) {
     a2 = w * w / (1 + w);
   }
   u_n_ = u_;
-  // Initial guess: linear extrapolation in time, unless it is non-physical.
-  if (steps_taken_ > 0) {
+  // Initial guess: linear extrapolation in time when asked for (and physical). It saves inner
+  // iterations when the step resolves the flow, but amplifies the error left by unconverged
+  // inner iterations when the step is long, so it is off by default.
+  if (steps_taken_ > 0 && options_.time.extrapolate_guess) {
     const double w = dt / dt_previous_;
     u_ = u_n_ + w * (u_n_ - u_nm1_);
     std::string ignored;
@@ -721,8 +729,10 @@ StepReport FlowSolver::StepDualTime(double dt) {
       }
       return sum;
     };
+    // A boundary face has no neighbour to share its flux Jacobian with: all of it is diagonal.
     auto diagonal = [&](int c) {
-      return spectral_sum_[c] * (inv_cfl + 0.5) + a0 * mesh_.cell_area(c) / dt;
+      return spectral_sum_[c] * (inv_cfl + 0.5) + 0.5 * spectral_boundary_[c] +
+             a0 * mesh_.cell_area(c) / dt;
     };
     const int colours = num_colours();
     for (int colour = 0; colour < colours; ++colour) {

@@ -54,6 +54,7 @@ struct TimeOptions {
   double pseudo_cfl = 20.0;        // CFL number of the local pseudo-time steps, > 0
   int max_inner = 40;              // inner iterations per physical step, >= 1
   double inner_tolerance = 1e-3;   // drop of the unsteady residual that ends a step, in (0, 1)
+  bool extrapolate_guess = false;  // start inner iterations from U^n + (U^n - U^n-1) dt/dt_old
   double cfl = 0.8;                // explicit Runge-Kutta: limit on the acoustic CFL number
   int threads = 0;                 // OpenMP threads, 0 = all available
 };
@@ -162,6 +163,7 @@ class FlowSolver {
   std::vector<Eigen::Matrix2d> lsq_inverse_;
   std::vector<double> spectral_;      // per face: (|u.n| + c + viscous) * length, m^2/s
   std::vector<double> spectral_sum_;  // per cell: sum over its faces
+  std::vector<double> spectral_boundary_;  // per cell: sum over its boundary faces
   std::vector<Vec2> force_p_, force_v_;  // per boundary face
   std::vector<double> norm_terms_;
   std::vector<int> colour_cells_, colour_start_, colour_of_;
