@@ -15,6 +15,7 @@
 #include "panto/core/keys.h"
 #include "panto/coupling/case.h"
 #include "panto/coupling/run.h"
+#include "panto/flow/flow_case.h"
 
 namespace {
 
@@ -135,7 +136,57 @@ int Tunnel(const std::string& case_path, const std::vector<std::string>& overrid
   return 0;
 }
 
+// A flow case file (for `panto flow`) has a `flow:` section and nothing else.
+bool IsFlowCase(const std::string& path) {
+  const YAML::Node root = panto::ParseYaml(panto::ReadTextFile(path), path);
+  return root.IsMap() && root["flow"] && root.size() == 1;
+}
+
+int Flow(const std::string& case_path, const std::vector<std::string>& overrides,
+         std::string out_dir, bool quiet) {
+  const panto::flow::FlowCase c = panto::flow::LoadFlowCase(case_path, overrides);
+  if (out_dir.empty()) out_dir = (std::filesystem::path("out") / (c.name + "_flow")).string();
+  if (!quiet) {
+    std::printf("panto flow: case %s (%s)\neffective parameters:\n%s", c.name.c_str(),
+                c.source.c_str(), c.effective.c_str());
+    std::fflush(stdout);
+  }
+  const panto::flow::FlowRunResult r = panto::flow::RunFlowCase(c, out_dir, /*progress=*/!quiet);
+  const auto& j = r.summary;
+  std::printf("flow: %s; %d cells; %zu steps to t = %.6g s, inner iterations mean %.1f max %d, "
+              "%d steps not converged; %.1f s wall on %d threads\n",
+              j["status"].get<std::string>().c_str(), j["mesh"]["cells"].get<int>(),
+              j["steps"].get<size_t>(), j["end_time_s"].get<double>(),
+              j["inner_iterations_mean"].get<double>(), j["inner_iterations_max"].get<int>(),
+              j["steps_not_converged"].get<int>(), j["wall_time_s"].get<double>(),
+              j["threads"].get<int>());
+  std::printf("  Mach %.3f, Reynolds %.4g (reference length %.4g m, velocity %.4g m/s)\n",
+              j["reference"]["mach"].get<double>(), j["reference"]["reynolds"].get<double>(),
+              j["reference"]["length_m"].get<double>(), j["reference"]["velocity_mps"].get<double>());
+  if (j.contains("forces"))
+    for (const auto& [group, f] : j["forces"].items())
+      std::printf("  %-10s cd mean %8.4f max %8.4f | cl mean %8.4f max %8.4f min %8.4f | "
+                  "lift frequency %.4g Hz, Strouhal %.4f\n",
+                  group.c_str(), f["cd"]["mean"].get<double>(), f["cd"]["max"].get<double>(),
+                  f["cl"]["mean"].get<double>(), f["cl"]["max"].get<double>(),
+                  f["cl"]["min"].get<double>(), f["lift_frequency_hz"].get<double>(),
+                  f["strouhal"].get<double>());
+  if (j["steps_not_converged"].get<int>() > 0)
+    std::fprintf(stderr, "panto: warning: %d steps ended at flow.time.max_inner before the inner "
+                         "residual fell by flow.time.inner_tolerance (see steps.csv)\n",
+                 j["steps_not_converged"].get<int>());
+  if (!r.ok) std::fprintf(stderr, "panto: flow failed: %s\n", j["failure"].get<std::string>().c_str());
+  std::printf("wrote %s/\n", out_dir.c_str());
+  return r.ok ? 0 : kExitFailure;
+}
+
 int Validate(const std::string& case_path, const std::vector<std::string>& overrides, bool quiet) {
+  if (IsFlowCase(case_path)) {
+    const panto::flow::FlowCase c = panto::flow::LoadFlowCase(case_path, overrides);
+    if (!quiet) std::printf("effective parameters:\n%s", c.effective.c_str());
+    std::printf("%s: valid (flow case)\n", c.source.c_str());
+    return 0;
+  }
   const panto::Case c = panto::LoadCase(case_path, overrides);
   if (!quiet) std::printf("effective parameters:\n%s", c.effective.c_str());
   std::printf("%s: valid\n", c.source.c_str());
@@ -194,6 +245,14 @@ int main(int argc, char** argv) {
   tunnel->add_option("--set,-s", overrides, "Override a key")->take_all();
   tunnel->add_flag("--quiet,-q", quiet, "Print only the brief report");
 
+  auto* flow = app.add_subcommand("flow", "Run a 2D flow case alone (forces, probes, fields)");
+  flow->add_option("case", case_path, "Flow case file (YAML with a flow: section)")
+      ->required()
+      ->check(CLI::ExistingFile);
+  flow->add_option("--out,-o", out_dir, "Output directory (default: out/<case name>_flow)");
+  flow->add_option("--set,-s", overrides, "Override a key: --set flow.time.dt_s=1e-4")->take_all();
+  flow->add_flag("--quiet,-q", quiet, "Print only the brief report");
+
   auto* validate = app.add_subcommand("validate", "Check a case file without running it");
   validate->add_option("case", case_path, "Case file (YAML)")->required()->check(CLI::ExistingFile);
   validate->add_option("--set,-s", overrides, "Override a key")->take_all();
@@ -219,6 +278,7 @@ int main(int argc, char** argv) {
     if (run->parsed()) return Run(case_path, overrides, out_dir, quiet);
     if (track->parsed()) return Track(case_path, overrides, out_dir, quiet);
     if (tunnel->parsed()) return Tunnel(case_path, overrides, out_dir, quiet);
+    if (flow->parsed()) return Flow(case_path, overrides, out_dir, quiet);
     if (validate->parsed()) return Validate(case_path, overrides, quiet);
     if (keys->parsed()) return Keys(markdown);
   } catch (const panto::Error& e) {

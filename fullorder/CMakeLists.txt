@@ -21,7 +21,9 @@ add_library(panto_fullorder
   flow/src/gas.cc
   flow/src/mesh.cc
   flow/src/gmsh_mesh.cc
-  flow/src/flow_solver.cc)
+  flow/src/flow_solver.cc
+  flow/src/flow_output.cc
+  flow/src/flow_case.cc)
 add_library(panto::fullorder ALIAS panto_fullorder)
 set_target_properties(panto_fullorder PROPERTIES EXPORT_NAME fullorder OUTPUT_NAME panto_fullorder)
 foreach(part catenary multibody aero tunnel vehicle coupling flow)

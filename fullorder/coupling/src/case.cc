@@ -1,5 +1,7 @@
 #include "panto/coupling/case.h"
 
+#include "panto/flow/flow_case.h"
+
 #include <filesystem>
 
 #include "panto/core/error.h"
@@ -112,7 +114,10 @@ std::string CaseReferenceMarkdown() {
          "tests/unit/test_case.cc fails when this page and the code disagree.\n"
          "Every physical quantity is in SI units. Unknown keys are refused with the nearest "
          "valid key suggested.\n\n" +
-         schema.Markdown();
+         schema.Markdown() +
+         "\n# Flow case files (`panto flow`)\n\n"
+         "A flow case file has a single section, `flow:`, and runs the 2D flow solver alone.\n\n" +
+         flow::FlowCaseReferenceMarkdown();
 }
 
 }  // namespace panto

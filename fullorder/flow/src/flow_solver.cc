@@ -183,7 +183,8 @@ FlowSolver::FlowSolver(const Mesh& mesh, const FlowOptions& options,
                                  mesh.source() + ") has no boundary condition");
 
 #ifdef _OPENMP
-  threads_ = options_.time.threads > 0 ? options_.time.threads : omp_get_max_threads();
+  // omp_get_num_procs, not omp_get_max_threads: Gmsh sets the latter to 1 while it meshes.
+  threads_ = options_.time.threads > 0 ? options_.time.threads : omp_get_num_procs();
 #else
   threads_ = 1;
 #endif

@@ -1,0 +1,70 @@
+// Speed of the 2D flow solver (issue 4). Residual evaluations per second: cells x evaluations
+// per second, and per thread, for the second-order viscous residual (reconstruction,
+// least-squares gradients, Roe flux, viscous fluxes) on the default mesh of the cylinder
+// benchmark (data/cases/flow_cylinder_2d2.yaml). Target: >= 3 million cell-residuals per
+// second per core. One dual-time step (up to max_inner LU-SGS iterations) is timed too.
+// The whole 2D-2 case over 80 convective times is timed by bench/time_flow_cylinder.sh.
+#include <benchmark/benchmark.h>
+
+#include "panto/flow/flow_case.h"
+
+namespace {
+
+struct CylinderSetup {
+  panto::flow::FlowCase c;
+  panto::flow::Mesh mesh;
+};
+
+const CylinderSetup& Cylinder() {
+  static const CylinderSetup setup = [] {
+    panto::flow::FlowCase c =
+        panto::flow::LoadFlowCase(PANTO_SOURCE_DIR "/data/cases/flow_cylinder_2d2.yaml", {});
+    panto::flow::Mesh mesh = panto::flow::Mesh::Build(panto::flow::MakeMeshData(c.options.mesh));
+    return CylinderSetup{std::move(c), std::move(mesh)};
+  }();
+  return setup;
+}
+
+panto::flow::FlowSolver MakeSolver(int threads) {
+  const CylinderSetup& s = Cylinder();
+  panto::flow::FlowOptions o = s.c.options.flow;
+  o.reference = s.c.options.Reference();
+  o.time.threads = threads;
+  panto::flow::FlowSolver solver(s.mesh, o, panto::flow::MakeBoundaryConditions(s.c.options, s.mesh));
+  const panto::flow::State w(o.reference.density_kg_m3, o.reference.velocity_mps, 0.0,
+                             o.reference.pressure_pa);
+  solver.Initialize([w](const panto::flow::Vec2& x, double) {
+    panto::flow::State v = w;
+    v[2] = 0.1 * w[1] * std::sin(20 * x.x());  // not uniform: every flux does real work
+    return v;
+  });
+  return solver;
+}
+
+void BM_FlowResidual(benchmark::State& state) {
+  const int threads = static_cast<int>(state.range(0));
+  panto::flow::FlowSolver solver = MakeSolver(threads);
+  for (auto _ : state) benchmark::DoNotOptimize(solver.EvaluateResidual().data());
+  const double cells = solver.mesh().num_cells();
+  state.counters["cells"] = cells;
+  state.counters["cell_residuals_per_s"] =
+      benchmark::Counter(cells, benchmark::Counter::kIsIterationInvariantRate);
+  state.counters["per_thread"] =
+      benchmark::Counter(cells / threads, benchmark::Counter::kIsIterationInvariantRate);
+}
+BENCHMARK(BM_FlowResidual)->Arg(1)->Arg(2)->Unit(benchmark::kMillisecond)->UseRealTime()->MinTime(2.0);
+
+void BM_FlowDualTimeStep(benchmark::State& state) {
+  const int threads = static_cast<int>(state.range(0));
+  panto::flow::FlowSolver solver = MakeSolver(threads);
+  const double dt = Cylinder().c.options.run.dt_s;
+  long inner = 0, steps = 0;
+  for (auto _ : state) {
+    inner += solver.Step(dt).inner_iterations;
+    ++steps;
+  }
+  state.counters["inner_per_step"] = static_cast<double>(inner) / static_cast<double>(steps);
+}
+BENCHMARK(BM_FlowDualTimeStep)->Arg(1)->Arg(2)->Unit(benchmark::kMillisecond)->UseRealTime()->MinTime(3.0);
+
+}  // namespace

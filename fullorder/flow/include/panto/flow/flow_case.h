@@ -1,0 +1,99 @@
+// A flow case: the 2D flow solver run alone (`panto flow CASE --out DIR`), from a case file
+// whose keys all live under `flow:`.
+//
+// The run directory holds forces.csv (force per unit span and coefficients on each force group,
+// every step), probes.csv, steps.csv (inner iterations and residual drop per step),
+// summary.json (mean, amplitude, max and min of each coefficient over the statistics window,
+// the lift's frequency and Strouhal number, solver counters), fields_NNNN.vtu with fields.pvd
+// (ParaView), fields.h5 (final conservative fields and mesh), mesh.msh and case.yaml.
+#pragma once
+
+#include <string>
+#include <vector>
+
+#include <nlohmann/json.hpp>
+
+#include "panto/core/keys.h"
+#include "panto/flow/flow_solver.h"
+#include "panto/flow/gmsh_mesh.h"
+
+namespace panto::flow {
+
+enum class InflowProfile { kUniform, kParabolic };
+const EnumNames<InflowProfile>& InflowProfileNames();
+
+// The undisturbed state: the initial condition and the outside state of every characteristic
+// boundary.
+struct FreestreamOptions {
+  double velocity_mps = 34.0;  // speed (parabolic inflow: the mean over the inflow), >= 0
+  double angle_deg = 0.0;      // direction, from +x towards +y
+  double pressure_pa = 101325.0;
+  double temperature_k = 293.15;
+};
+
+// Which mesh groups get which condition. Every group of the mesh must appear exactly once.
+struct BoundaryOptions {
+  std::vector<std::string> farfield, inflow, outflow, wall, slip, symmetry;
+  // Pairs of groups glued periodically: [left, right, bottom, top] glues left-right and
+  // bottom-top.
+  std::vector<std::string> periodic;
+  InflowProfile inflow_profile = InflowProfile::kUniform;
+  double wall_temperature_k = 0;  // 0: adiabatic walls; > 0: isothermal at this temperature
+};
+
+struct FlowRunOptions {
+  std::string name;             // "" = the case file's stem
+  double dt_s = 1e-4;           // physical step (rk3: upper bound; the CFL limit may cut it)
+  double end_time_s = 1e-2;     // > dt_s
+  double statistics_start_s = 0;  // start of the window for summary statistics, < end_time_s
+  std::vector<std::string> force_groups;  // "" = every wall group
+  std::vector<double> probes_m;           // x0, y0, x1, y1, ...
+  double fields_every_s = 0;   // interval of VTU snapshots; 0 = the final field only
+  double reference_length_m = 1.0;     // coefficients and Strouhal number, > 0
+  double reference_velocity_mps = 0;   // 0 = the free-stream speed
+};
+
+struct FlowCaseOptions {
+  MeshOptions mesh;
+  FlowOptions flow;  // gas, numerics, time; its reference is derived from the free stream
+  FreestreamOptions freestream;
+  BoundaryOptions boundary;
+  FlowRunOptions run;
+
+  bool IsValid(std::string* error) const;
+  // The reference scales from the free stream and the run's reference length and velocity.
+  ReferenceOptions Reference() const;
+};
+
+void BindKeys(KeySchema& schema, FlowCaseOptions* options);
+
+struct FlowCase {
+  std::string name, source, text;
+  std::vector<std::string> overrides;
+  FlowCaseOptions options;
+  std::string effective;
+};
+
+// Loads and validates a flow case file. Throws panto::Error with a one-line message.
+FlowCase LoadFlowCase(const std::string& path, const std::vector<std::string>& overrides);
+
+// The key reference for flow case files (a section of docs/case_reference.md).
+std::string FlowCaseReferenceMarkdown();
+
+// The boundary conditions of a case for `mesh` (throws if a group is missing or doubled).
+std::vector<BoundaryCondition> MakeBoundaryConditions(const FlowCaseOptions& options,
+                                                      const Mesh& mesh);
+
+struct FlowRunResult {
+  nlohmann::json summary;
+  bool ok = true;  // false: a step failed (non-physical state); the summary says where
+};
+
+// Meshes, runs and writes the run directory `out_dir`. Throws panto::Error on bad input (before
+// anything is written).
+FlowRunResult RunFlowCase(const FlowCase& c, const std::string& out_dir, bool progress);
+
+// Frequency (Hz) of a signal from its upward crossings of its mean, 0 if fewer than three.
+double CrossingFrequency(const std::vector<double>& t, const std::vector<double>& x);
+
+}  // namespace panto::flow
