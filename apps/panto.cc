@@ -153,29 +153,32 @@ int Flow(const std::string& case_path, const std::vector<std::string>& overrides
   }
   const panto::flow::FlowRunResult r = panto::flow::RunFlowCase(c, out_dir, /*progress=*/!quiet);
   const auto& j = r.summary;
-  std::printf("flow: %s; %d cells; %zu steps to t = %.6g s, inner iterations mean %.1f max %d, "
-              "%d steps not converged; %.1f s wall on %d threads\n",
-              j["status"].get<std::string>().c_str(), j["mesh"]["cells"].get<int>(),
-              j["steps"].get<size_t>(), j["end_time_s"].get<double>(),
-              j["inner_iterations_mean"].get<double>(), j["inner_iterations_max"].get<int>(),
-              j["steps_not_converged"].get<int>(), j["wall_time_s"].get<double>(),
-              j["threads"].get<int>());
+  std::printf(
+      "flow: %s; %d cells; %zu steps to t = %.6g s, inner iterations mean %.1f max %d, "
+      "%d steps not converged; %.1f s wall on %d threads\n",
+      j["status"].get<std::string>().c_str(), j["mesh"]["cells"].get<int>(),
+      j["steps"].get<size_t>(), j["end_time_s"].get<double>(),
+      j["inner_iterations_mean"].get<double>(), j["inner_iterations_max"].get<int>(),
+      j["steps_not_converged"].get<int>(), j["wall_time_s"].get<double>(), j["threads"].get<int>());
   std::printf("  Mach %.3f, Reynolds %.4g (reference length %.4g m, velocity %.4g m/s)\n",
               j["reference"]["mach"].get<double>(), j["reference"]["reynolds"].get<double>(),
-              j["reference"]["length_m"].get<double>(), j["reference"]["velocity_mps"].get<double>());
+              j["reference"]["length_m"].get<double>(),
+              j["reference"]["velocity_mps"].get<double>());
   if (j.contains("forces"))
     for (const auto& [group, f] : j["forces"].items())
-      std::printf("  %-10s cd mean %8.4f max %8.4f | cl mean %8.4f max %8.4f min %8.4f | "
-                  "lift frequency %.4g Hz, Strouhal %.4f\n",
-                  group.c_str(), f["cd"]["mean"].get<double>(), f["cd"]["max"].get<double>(),
-                  f["cl"]["mean"].get<double>(), f["cl"]["max"].get<double>(),
-                  f["cl"]["min"].get<double>(), f["lift_frequency_hz"].get<double>(),
-                  f["strouhal"].get<double>());
+      std::printf(
+          "  %-10s cd mean %8.4f max %8.4f | cl mean %8.4f max %8.4f min %8.4f | "
+          "lift frequency %.4g Hz, Strouhal %.4f\n",
+          group.c_str(), f["cd"]["mean"].get<double>(), f["cd"]["max"].get<double>(),
+          f["cl"]["mean"].get<double>(), f["cl"]["max"].get<double>(), f["cl"]["min"].get<double>(),
+          f["lift_frequency_hz"].get<double>(), f["strouhal"].get<double>());
   if (j["steps_not_converged"].get<int>() > 0)
-    std::fprintf(stderr, "panto: warning: %d steps ended at flow.time.max_inner before the inner "
-                         "residual fell by flow.time.inner_tolerance (see steps.csv)\n",
+    std::fprintf(stderr,
+                 "panto: warning: %d steps ended at flow.time.max_inner before the inner "
+                 "residual fell by flow.time.inner_tolerance (see steps.csv)\n",
                  j["steps_not_converged"].get<int>());
-  if (!r.ok) std::fprintf(stderr, "panto: flow failed: %s\n", j["failure"].get<std::string>().c_str());
+  if (!r.ok)
+    std::fprintf(stderr, "panto: flow failed: %s\n", j["failure"].get<std::string>().c_str());
   std::printf("wrote %s/\n", out_dir.c_str());
   return r.ok ? 0 : kExitFailure;
 }

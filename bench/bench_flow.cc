@@ -30,7 +30,8 @@ panto::flow::FlowSolver MakeSolver(int threads) {
   panto::flow::FlowOptions o = s.c.options.flow;
   o.reference = s.c.options.Reference();
   o.time.threads = threads;
-  panto::flow::FlowSolver solver(s.mesh, o, panto::flow::MakeBoundaryConditions(s.c.options, s.mesh));
+  panto::flow::FlowSolver solver(s.mesh, o,
+                                 panto::flow::MakeBoundaryConditions(s.c.options, s.mesh));
   const panto::flow::State w(o.reference.density_kg_m3, o.reference.velocity_mps, 0.0,
                              o.reference.pressure_pa);
   solver.Initialize([w](const panto::flow::Vec2& x, double) {
@@ -52,7 +53,12 @@ void BM_FlowResidual(benchmark::State& state) {
   state.counters["per_thread"] =
       benchmark::Counter(cells / threads, benchmark::Counter::kIsIterationInvariantRate);
 }
-BENCHMARK(BM_FlowResidual)->Arg(1)->Arg(2)->Unit(benchmark::kMillisecond)->UseRealTime()->MinTime(2.0);
+BENCHMARK(BM_FlowResidual)
+    ->Arg(1)
+    ->Arg(2)
+    ->Unit(benchmark::kMillisecond)
+    ->UseRealTime()
+    ->MinTime(2.0);
 
 void BM_FlowDualTimeStep(benchmark::State& state) {
   const int threads = static_cast<int>(state.range(0));
@@ -65,6 +71,11 @@ void BM_FlowDualTimeStep(benchmark::State& state) {
   }
   state.counters["inner_per_step"] = static_cast<double>(inner) / static_cast<double>(steps);
 }
-BENCHMARK(BM_FlowDualTimeStep)->Arg(1)->Arg(2)->Unit(benchmark::kMillisecond)->UseRealTime()->MinTime(3.0);
+BENCHMARK(BM_FlowDualTimeStep)
+    ->Arg(1)
+    ->Arg(2)
+    ->Unit(benchmark::kMillisecond)
+    ->UseRealTime()
+    ->MinTime(3.0);
 
 }  // namespace

@@ -56,4 +56,5 @@ set_tests_properties(cli.run_examples PROPERTIES LABELS cli)
 panto_gtest(flow_tests
   flow/test_flow_mesh.cc
   flow/test_flow_basic.cc
-  flow/test_flow_convergence.cc)
+  flow/test_flow_convergence.cc
+  flow/test_flow_case.cc)

@@ -255,8 +255,8 @@ void KeySchema::StringList(const std::string& name, std::vector<std::string>* fi
         std::vector<std::string> values;
         for (size_t i = 0; i < node.size(); ++i) {
           if (!node[i].IsScalar() || node[i].Scalar().empty())
-            throw Error(where + name + "[" + std::to_string(i) + "] = " +
-                        detail::ScalarText(node[i]) + ": expected a name");
+            throw Error(where + name + "[" + std::to_string(i) +
+                        "] = " + detail::ScalarText(node[i]) + ": expected a name");
           values.push_back(node[i].Scalar());
         }
         *field = std::move(values);

@@ -26,6 +26,10 @@ flow:
     inflow_profile: parabolic
     outflow: [outlet]
     wall: [cylinder, bottom, top]
+    # Non-reflecting inflow and outflow: at M = 0.1 the shedding radiates sound, which fixed
+    # velocity and pressure would trap in the channel (its quarter-wave harmonics lie near the
+    # drag's frequency). K = 0.25 c / L with c = 343 m/s and L = 2.2 m.
+    relaxation_per_s: 39
   numerics:
     second_order: true
     limiter: none                 # the flow is smooth; a limiter would clip the wake's extrema

@@ -15,7 +15,7 @@ expect_bad() {
   local name=$1 expected=$2
   shift 2
   local out="$work/out_$name"
-  if [ "$1" = run ] || [ "$1" = track ] || [ "$1" = tunnel ]; then set -- "$@" --out "$out"; fi
+  if [ "$1" = run ] || [ "$1" = track ] || [ "$1" = tunnel ] || [ "$1" = flow ]; then set -- "$@" --out "$out"; fi
   "$panto" "$@" >"$work/stdout" 2>"$work/stderr"
   local rc=$?
   local lines
@@ -100,6 +100,58 @@ expect_bad bad_set "did you mean 'run.speed_mps'?" run --set run.sped_mps=3
 expect_bad bad_choice "must be one of none, prescribed, quasi_steady" run --set run.aero_model=cfdd
 expect_bad unknown_option "--frobnicate" run --frobnicate
 expect_bad validate_typo "did you mean 'run.distance_m'?" validate "$work/typo.yaml"
+
+# panto flow: a small channel, then broken variants of it.
+cat >"$work/channel.yaml" <<'YAML'
+flow:
+  mesh: {source: rectangle, rectangle: {length_m: 1.0, height_m: 0.2, cells_x: 10, cells_y: 4}}
+  boundary: {inflow: [left], outflow: [right], wall: [bottom, top]}
+  time: {dt_s: 1.0e-4, end_time_s: 3.0e-4}
+YAML
+sed 's/wall: \[bottom, top\]/wall: [bottom]/' "$work/channel.yaml" >"$work/no_top.yaml"
+sed 's/wall: \[bottom, top\]/wall: [bottom, top, lid]/' "$work/channel.yaml" >"$work/lid.yaml"
+sed 's/source: rectangle, /source: file, file: no_such.msh, /' "$work/channel.yaml" >"$work/no_msh.yaml"
+# A Gmsh 2.2 mesh of two triangles, the second one inverted.
+cat >"$work/inverted.msh" <<'MSH'
+$MeshFormat
+2.2 0 8
+$EndMeshFormat
+$PhysicalNames
+2
+1 1 "wall"
+2 2 "fluid"
+$EndPhysicalNames
+$Nodes
+4
+1 0 0 0
+2 1 0 0
+3 1 1 0
+4 0 1 0
+$EndNodes
+$Elements
+6
+1 1 2 1 1 1 2
+2 1 2 1 1 2 3
+3 1 2 1 1 3 4
+4 1 2 1 1 4 1
+5 2 2 2 1 1 2 3
+6 2 2 2 1 1 4 3
+$EndElements
+MSH
+cat >"$work/inverted.yaml" <<YAML
+flow:
+  mesh: {source: file, file: $work/inverted.msh}
+  boundary: {wall: [wall]}
+  time: {dt_s: 1.0e-4, end_time_s: 3.0e-4}
+YAML
+expect_bad flow_missing_group "group 'top' has no condition" flow "$work/no_top.yaml"
+expect_bad flow_unknown_group "has no boundary group 'lid'" flow "$work/lid.yaml"
+expect_bad flow_negative_viscosity "flow.gas.viscosity_pa_s = -1" flow "$work/channel.yaml" --set flow.gas.viscosity_pa_s=-1
+expect_bad flow_missing_msh "no_such.msh: no such mesh file" flow "$work/no_msh.yaml"
+expect_bad flow_inverted_cell "is inverted" flow "$work/inverted.yaml"
+expect_bad flow_probe_outside "probe 0 at (5, 5) m is outside the mesh" flow "$work/channel.yaml" --set "flow.output.probes_m=[5, 5]"
+expect_bad flow_odd_probes "give x, y pairs" flow "$work/channel.yaml" --set "flow.output.probes_m=[0.5]"
+expect_bad flow_end_before_dt "flow.time.end_time_s = 1e-05" flow "$work/channel.yaml" --set flow.time.end_time_s=1e-5
 
 echo "$passes passed, $failures failed"
 [ "$failures" -eq 0 ]

@@ -34,6 +34,7 @@ check_dir() {
 
 for case_file in "$src"/data/cases/*.yaml; do
   name=$(basename "$case_file" .yaml)
+  grep -q '^flow:' "$case_file" && continue  # flow cases: below
   if "$panto" validate "$case_file" --quiet >/dev/null && "$panto" run "$case_file" --quiet --out "$work/$name" >"$work/$name.log" 2>&1; then
     check_dir "$name" "$work/$name"
   else
@@ -70,6 +71,32 @@ for case_file in "$src"/data/cases/*.yaml; do
     echo "ok   $name"; passes=$((passes + 1))
   else
     echo "FAIL $name"; cat "$work/$name.log"; failures=$((failures + 1))
+  fi
+done
+
+# panto flow on every flow case, on a coarse mesh for a few steps (the full runs are timed by
+# bench/ and checked in docs/verification.md).
+for case_file in "$src"/data/cases/*.yaml; do
+  grep -q '^flow:' "$case_file" || continue
+  name=$(basename "$case_file" .yaml)
+  coarse=(--set flow.time.end_time_s=5e-4 --set flow.output.statistics_start_s=0
+          --set flow.output.fields_every_s=2e-4)
+  grep -q 'cylinder_channel' "$case_file" && coarse+=(--set flow.mesh.cylinder.wake_size_m=0.03
+      --set flow.mesh.cylinder.far_size_m=0.05 --set flow.mesh.cylinder.cells_around=32
+      --set flow.mesh.cylinder.layers=4)
+  dir="$work/$name"
+  problems=""
+  "$panto" validate "$case_file" --quiet >/dev/null || problems+=" validate failed"
+  "$panto" flow "$case_file" --quiet --out "$dir" "${coarse[@]}" >"$work/$name.log" 2>&1 || problems+=" exit non-zero"
+  for f in summary.json forces.csv steps.csv fields.pvd fields_0000.vtu fields.h5 mesh.msh case.yaml; do
+    [ -s "$dir/$f" ] || problems+=" missing $f"
+  done
+  grep -q '"status": "success"' "$dir/summary.json" 2>/dev/null || problems+=" status not success"
+  if ls "$dir" | grep -q '\.tmp\.'; then problems+=" temporary files left"; fi
+  if [ -n "$problems" ]; then
+    echo "FAIL $name:$problems"; cat "$work/$name.log"; failures=$((failures + 1))
+  else
+    echo "ok   $name (flow)"; passes=$((passes + 1))
   fi
 done
 

@@ -20,7 +20,8 @@ double MaxDeviation(const FlowSolver& s, const State& u_inf) {
   const State scale(1.0, std::sqrt(1.4), std::sqrt(1.4), 1.0 / 0.4 + 1.0);
   double worst = 0;
   for (int c = 0; c < s.mesh().num_cells(); ++c)
-    worst = std::max(worst, ((s.conservative().col(c) - u_inf).cwiseQuotient(scale)).cwiseAbs().maxCoeff());
+    worst = std::max(
+        worst, ((s.conservative().col(c) - u_inf).cwiseQuotient(scale)).cwiseAbs().maxCoeff());
   return worst;
 }
 
@@ -107,9 +108,10 @@ TEST(FlowSod, DensityAgainstTheExactSolution) {
   const double tris = SodL1(200, true, LimiterKind::kVenkatakrishnan);
   const double bj = SodL1(200, false, LimiterKind::kBarthJespersen);
   const double coarse = SodL1(100, false, LimiterKind::kVenkatakrishnan);
-  std::printf("Sod L1(rho): 200 quads %.4g, 200 triangle columns %.4g, Barth-Jespersen %.4g, "
-              "100 quads %.4g (bounds %.1e, triangles %.1e); ratio 100/200 = %.2f\n",
-              quads, tris, bj, coarse, kL1At200, kL1TrianglesAt200, coarse / quads);
+  std::printf(
+      "Sod L1(rho): 200 quads %.4g, 200 triangle columns %.4g, Barth-Jespersen %.4g, "
+      "100 quads %.4g (bounds %.1e, triangles %.1e); ratio 100/200 = %.2f\n",
+      quads, tris, bj, coarse, kL1At200, kL1TrianglesAt200, coarse / quads);
   EXPECT_LT(quads, kL1At200);
   EXPECT_LT(tris, kL1TrianglesAt200);
   EXPECT_LT(bj, kL1At200);
@@ -127,13 +129,78 @@ TEST(FlowParallel, ResultsIndependentOfTheThreadCount) {
     o.time.threads = threads;
     FlowSolver s(mesh, o, {});
     s.Initialize([](const Vec2& x, double) {
-      return State(1.0, 0.2 + 0.1 * std::sin(6.283 * x.y()), 0.1 * std::cos(6.283 * x.x()),
-                   1.0);
+      return State(1.0, 0.2 + 0.1 * std::sin(6.283 * x.y()), 0.1 * std::cos(6.283 * x.x()), 1.0);
     });
     for (int k = 0; k < 5; ++k) ASSERT_FALSE(s.Step(0.02).failed);
     result[threads - 1] = s.conservative();
   }
   EXPECT_EQ((result[0] - result[1]).cwiseAbs().maxCoeff(), 0.0);
+}
+
+}  // namespace
+}  // namespace panto::flow
+
+namespace panto::flow {
+namespace {
+
+// An acoustic pulse runs along a channel into an outflow (right) or inflow (left) boundary.
+// Returns the acoustic energy left in the channel after the pulse has reached the boundary and
+// had time to come back, relative to the pulse's own.
+double ReflectedEnergy(bool towards_outflow, double relaxation_per_s) {
+  const Mesh mesh = Mesh::Build(testing::Rectangle(1.0, 0.05, 200, 2, false));
+  FlowOptions o = testing::NonDimensional(0.0);
+  o.time.scheme = TimeScheme::kExplicitRk3;
+  o.numerics.limiter = LimiterKind::kNone;
+  o.reference.length_m = 0.05;
+  const double rho = 1, p0 = 1, c = std::sqrt(1.4), amplitude = 1e-3;
+  const State rest(rho, 0, 0, p0);
+  std::vector<BoundaryCondition> bcs = {Condition("bottom", BoundaryKind::kSlip),
+                                        Condition("top", BoundaryKind::kSlip)};
+  BoundaryCondition open =
+      Condition(towards_outflow ? "right" : "left",
+                towards_outflow ? BoundaryKind::kOutflow : BoundaryKind::kInflow, Uniform(rest));
+  open.relaxation_per_s = relaxation_per_s;
+  bcs.push_back(open);
+  bcs.push_back(Condition(towards_outflow ? "left" : "right", BoundaryKind::kSlip));
+  FlowSolver s(mesh, o, bcs);
+  const double direction = towards_outflow ? 1 : -1;
+  auto pulse = [&](double x) { return amplitude * std::exp(-std::pow((x - 0.5) / 0.05, 2)); };
+  s.Initialize([&](const Vec2& x, double) {
+    const double dp = pulse(x.x());  // a simple wave running one way: u' = p' / (rho c)
+    return State(rho + dp / (c * c), direction * dp / (rho * c), 0, p0 + dp);
+  });
+  auto energy = [&] {
+    double e = 0;
+    for (int k = 0; k < mesh.num_cells(); ++k) {
+      const State w = ToPrimitive(s.conservative().col(k), 1.4);
+      e += (std::pow(w[3] - p0, 2) / (rho * c * c) + rho * (w[1] * w[1] + w[2] * w[2])) *
+           mesh.cell_area(k);
+    }
+    return e;
+  };
+  const double e0 = energy();
+  const double t_end = 0.75 / c;  // the pulse's centre 0.25 past the boundary
+  while (s.time() < t_end - 1e-12) {
+    const StepReport r = s.Step(std::min(s.StableTimeStep(0.8), t_end - s.time()));
+    EXPECT_FALSE(r.failed) << r.message;
+  }
+  return energy() / e0;
+}
+
+TEST(FlowBoundaries, RelaxedInflowAndOutflowLetSoundOut) {
+  constexpr double kMaxReflected = 0.01;         // of the energy; a perfect 1D absorber gives 0
+  constexpr double kMinHard = 0.9;               // imposed velocity or pressure reflects nearly all
+  const double k = 0.25 * std::sqrt(1.4) / 1.0;  // sigma c / L
+  const double out_hard = ReflectedEnergy(true, 0), out_soft = ReflectedEnergy(true, k);
+  const double in_hard = ReflectedEnergy(false, 0), in_soft = ReflectedEnergy(false, k);
+  std::printf(
+      "acoustic energy left after the pulse met the boundary: outflow %.4f imposed, "
+      "%.2e relaxed; inflow %.4f imposed, %.2e relaxed (bounds %.2f, %.2f)\n",
+      out_hard, out_soft, in_hard, in_soft, kMinHard, kMaxReflected);
+  EXPECT_GT(out_hard, kMinHard);
+  EXPECT_GT(in_hard, kMinHard);
+  EXPECT_LT(out_soft, kMaxReflected);
+  EXPECT_LT(in_soft, kMaxReflected);
 }
 
 }  // namespace

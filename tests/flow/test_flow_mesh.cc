@@ -38,8 +38,8 @@ TEST(FlowMesh, RectangleGeometryIsExact) {
 }
 
 TEST(FlowMesh, PeriodicPairsBecomeInteriorFaces) {
-  const Mesh m = Mesh::Build(Rectangle(1.0, 1.0, 4, 3, false),
-                             {{"left", "right"}, {"bottom", "top"}});
+  const Mesh m =
+      Mesh::Build(Rectangle(1.0, 1.0, 4, 3, false), {{"left", "right"}, {"bottom", "top"}});
   EXPECT_TRUE(m.groups().empty());
   EXPECT_EQ(m.num_faces(), m.num_interior_faces());
   // On a torus every cell of a quadrilateral grid has four neighbours.
@@ -47,8 +47,7 @@ TEST(FlowMesh, PeriodicPairsBecomeInteriorFaces) {
   // The right cell seen through the translation is one spacing away.
   for (const Face& f : m.faces()) {
     const Vec2 d = f.from_left - f.from_right;
-    EXPECT_NEAR(std::abs(d.dot(f.normal)), std::abs(f.normal.x()) > 0.5 ? 0.25 : 1.0 / 3.0,
-                1e-12);
+    EXPECT_NEAR(std::abs(d.dot(f.normal)), std::abs(f.normal.x()) > 0.5 ? 0.25 : 1.0 / 3.0, 1e-12);
   }
 }
 
@@ -62,19 +61,24 @@ TEST(FlowMesh, CylinderChannelHasItsGroupsAndArea) {
   const Mesh m = Mesh::Build(MakeMeshData(o));
   const double exact = 2.2 * 0.41 - std::numbers::pi * 0.05 * 0.05;
   // The polygonal cylinder of 64 sides lacks (1 - sin(2 pi/64)/(2 pi/64)) of the disc.
-  const double polygon_defect = std::numbers::pi * 0.0025 *
-                                (1 - std::sin(2 * std::numbers::pi / 64) / (2 * std::numbers::pi / 64));
+  const double polygon_defect =
+      std::numbers::pi * 0.0025 *
+      (1 - std::sin(2 * std::numbers::pi / 64) / (2 * std::numbers::pi / 64));
   EXPECT_NEAR(m.total_area(), exact + polygon_defect, 1e-10);
-  for (const char* g : {"inlet", "outlet", "bottom", "top", "cylinder"}) EXPECT_GE(m.FindGroup(g), 0) << g;
+  for (const char* g : {"inlet", "outlet", "bottom", "top", "cylinder"})
+    EXPECT_GE(m.FindGroup(g), 0) << g;
   EXPECT_EQ(m.face(m.groups()[m.FindGroup("cylinder")].first_face).length > 0, true);
-  EXPECT_EQ(m.groups()[m.FindGroup("cylinder")].end_face - m.groups()[m.FindGroup("cylinder")].first_face, 64);
+  EXPECT_EQ(
+      m.groups()[m.FindGroup("cylinder")].end_face - m.groups()[m.FindGroup("cylinder")].first_face,
+      64);
   EXPECT_EQ(m.num_quadrilaterals(), 64 * 6);
 }
 
 TEST(FlowMesh, MshFileRoundTrip) {
   MeshData data = Rectangle(1.0, 1.0, 5, 4, false);
   testing::SplitHalfTheQuads(data);
-  const std::string path = (std::filesystem::temp_directory_path() / "panto_roundtrip.msh").string();
+  const std::string path =
+      (std::filesystem::temp_directory_path() / "panto_roundtrip.msh").string();
   WriteMshFile(data, path);
   const MeshData back = ReadMshFile(path);
   const Mesh a = Mesh::Build(data), b = Mesh::Build(back);
@@ -120,8 +124,11 @@ TEST(FlowMesh, BadMeshesAreRefused) {
   ExpectError([&] { Mesh::Build(bowtie); }, "cell 4");
 
   ExpectError([] { ReadMshFile("/nonexistent/mesh.msh"); }, "no such mesh file");
-  ExpectError([] { Mesh::Build(Rectangle(1.0, 1.0, 3, 3, false), {{"left", "bottom"}}); },
-              "no partner");
+  ExpectError(
+      [] {
+        Mesh::Build(Rectangle(1.0, 1.0, 3, 3, false), {{"left", "bottom"}});
+      },
+      "no partner");
 }
 
 TEST(FlowMesh, BoundaryConditionsMustMatchTheGroups) {

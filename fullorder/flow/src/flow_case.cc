@@ -55,8 +55,12 @@ void BindKeys(KeySchema& schema, FlowCaseOptions* o) {
   schema.Choice("flow.boundary.inflow_profile", &b->inflow_profile, InflowProfileNames(),
                 "inflow velocity across the inflow groups: uniform, or parabolic with the "
                 "free-stream speed as its mean");
-  schema.Real("flow.boundary.wall_temperature_k", &b->wall_temperature_k, "K",
-              Range::NonNegative(), "0: adiabatic walls; > 0: isothermal walls at this value");
+  schema.Real("flow.boundary.wall_temperature_k", &b->wall_temperature_k, "K", Range::NonNegative(),
+              "0: adiabatic walls; > 0: isothermal walls at this value");
+  schema.Real("flow.boundary.relaxation_per_s", &b->relaxation_per_s, "1/s", Range::NonNegative(),
+              "inflow and outflow: 0 imposes velocity or pressure exactly (acoustic waves "
+              "reflect); K > 0 lets them leave and relaxes to the imposed value at rate K "
+              "(about 0.25 c / L)");
   NumericsOptions* n = &o->flow.numerics;
   schema.Bool("flow.numerics.second_order", &n->second_order,
               "linear reconstruction (false: first order)");
@@ -104,7 +108,8 @@ ReferenceOptions FlowCaseOptions::Reference() const {
   const GasOptions& gas = flow.gas;
   ReferenceOptions r;
   r.length_m = run.reference_length_m;
-  r.density_kg_m3 = freestream.pressure_pa / (gas.gas_constant_j_per_kg_k * freestream.temperature_k);
+  r.density_kg_m3 =
+      freestream.pressure_pa / (gas.gas_constant_j_per_kg_k * freestream.temperature_k);
   r.sound_speed_mps = std::sqrt(gas.gamma * gas.gas_constant_j_per_kg_k * freestream.temperature_k);
   r.velocity_mps = run.reference_velocity_mps > 0 ? run.reference_velocity_mps
                    : freestream.velocity_mps > 0  ? freestream.velocity_mps
@@ -178,14 +183,16 @@ std::vector<BoundaryCondition> MakeBoundaryConditions(const FlowCaseOptions& o, 
   std::vector<BoundaryCondition> bcs;
   auto add = [&](const std::vector<std::string>& groups, BoundaryKind kind) {
     for (const std::string& g : groups) {
-      PANTO_CHECK(mesh.FindGroup(g) >= 0,
-                  "flow.boundary." + NameOf(BoundaryKindNames(), kind) + ": the mesh (" +
-                      mesh.source() + ") has no boundary group '" + g + "'");
+      PANTO_CHECK(mesh.FindGroup(g) >= 0, "flow.boundary." + NameOf(BoundaryKindNames(), kind) +
+                                              ": the mesh (" + mesh.source() +
+                                              ") has no boundary group '" + g + "'");
       BoundaryCondition bc;
       bc.group = g;
       bc.kind = kind;
       bc.state = uniform;
       if (kind == BoundaryKind::kWall) bc.wall_temperature_k = o.boundary.wall_temperature_k;
+      if (kind == BoundaryKind::kInflow || kind == BoundaryKind::kOutflow)
+        bc.relaxation_per_s = o.boundary.relaxation_per_s;
       if (kind == BoundaryKind::kInflow && o.boundary.inflow_profile == InflowProfile::kParabolic) {
         // u(s) = 6 U s (1 - s), s across the group's extent normal to the stream: mean U.
         const BoundaryGroup& grp = mesh.groups()[mesh.FindGroup(g)];
@@ -240,7 +247,10 @@ namespace {
 
 nlohmann::json SignalStatistics(const std::vector<double>& x) {
   const Statistics s = ComputeStatistics(x);
-  return {{"mean", s.mean}, {"std", s.std}, {"max", s.max}, {"min", s.min},
+  return {{"mean", s.mean},
+          {"std", s.std},
+          {"max", s.max},
+          {"min", s.min},
           {"amplitude", 0.5 * (s.max - s.min)}};
 }
 
@@ -271,16 +281,16 @@ FlowRunResult RunFlowCase(const FlowCase& c, const std::string& out_dir, bool pr
   for (size_t k = 0; k + 1 < o.run.probes_m.size(); k += 2) {
     probes.emplace_back(o.run.probes_m[k], o.run.probes_m[k + 1]);
     probe_cells.push_back(mesh.FindCell(probes.back()));
-    PANTO_CHECK(probe_cells.back() >= 0, "flow.output.probes_m: probe " +
-                                             std::to_string(k / 2) + " at (" +
-                                             FormatReal(probes.back().x()) + ", " +
+    PANTO_CHECK(probe_cells.back() >= 0, "flow.output.probes_m: probe " + std::to_string(k / 2) +
+                                             " at (" + FormatReal(probes.back().x()) + ", " +
                                              FormatReal(probes.back().y()) +
                                              ") m is outside the mesh");
   }
 
   const ReferenceOptions& ref = fo.reference;
   const double angle = o.freestream.angle_deg * std::numbers::pi / 180;
-  const Vec2 drag_dir(std::cos(angle), std::sin(angle)), lift_dir(-std::sin(angle), std::cos(angle));
+  const Vec2 drag_dir(std::cos(angle), std::sin(angle)),
+      lift_dir(-std::sin(angle), std::cos(angle));
   const double q_ref = 0.5 * ref.density_kg_m3 * ref.velocity_mps * ref.velocity_mps * ref.length_m;
   const State w_inf(ref.density_kg_m3, o.freestream.velocity_mps * drag_dir.x(),
                     o.freestream.velocity_mps * drag_dir.y(), o.freestream.pressure_pa);
@@ -306,8 +316,12 @@ FlowRunResult RunFlowCase(const FlowCase& c, const std::string& out_dir, bool pr
     for (size_t g = 0; g < groups.size(); ++g) {
       const GroupForce f = solver.Force(groups[g]);
       const Vec2 total = f.total();
-      const double values[6] = {f.pressure.x(), f.pressure.y(), f.viscous.x(), f.viscous.y(),
-                                total.dot(drag_dir) / q_ref, total.dot(lift_dir) / q_ref};
+      const double values[6] = {f.pressure.x(),
+                                f.pressure.y(),
+                                f.viscous.x(),
+                                f.viscous.y(),
+                                total.dot(drag_dir) / q_ref,
+                                total.dot(lift_dir) / q_ref};
       for (int k = 0; k < 6; ++k) force_cols[6 * g + k].push_back(values[k]);
     }
     for (size_t p = 0; p < probes.size(); ++p) {
@@ -329,9 +343,11 @@ FlowRunResult RunFlowCase(const FlowCase& c, const std::string& out_dir, bool pr
   const double end = o.run.end_time_s;
   while (solver.time() < end - 1e-9 * o.run.dt_s) {
     double dt = o.run.dt_s;
-    if (fo.time.scheme == TimeScheme::kExplicitRk3) dt = std::min(dt, solver.StableTimeStep(fo.time.cfl));
+    if (fo.time.scheme == TimeScheme::kExplicitRk3)
+      dt = std::min(dt, solver.StableTimeStep(fo.time.cfl));
     // Land exactly on the end time, without leaving a sliver of a step.
-    if (solver.time() + 1.5 * dt > end && solver.time() + dt < end) dt = 0.5 * (end - solver.time());
+    if (solver.time() + 1.5 * dt > end && solver.time() + dt < end)
+      dt = 0.5 * (end - solver.time());
     dt = std::min(dt, end - solver.time());
     const StepReport r = solver.Step(dt);
     if (r.failed) {
@@ -363,8 +379,12 @@ FlowRunResult RunFlowCase(const FlowCase& c, const std::string& out_dir, bool pr
   forces.Add("time_s", time);
   for (size_t g = 0; g < groups.size(); ++g) {
     const std::string& n = groups[g];
-    const char* names[6] = {"_fx_pressure_n_per_m", "_fy_pressure_n_per_m", "_fx_viscous_n_per_m",
-                            "_fy_viscous_n_per_m", "_cd", "_cl"};
+    const char* names[6] = {"_fx_pressure_n_per_m",
+                            "_fy_pressure_n_per_m",
+                            "_fx_viscous_n_per_m",
+                            "_fy_viscous_n_per_m",
+                            "_cd",
+                            "_cl"};
     for (int k = 0; k < 6; ++k) forces.Add(n + names[k], force_cols[6 * g + k]);
   }
   WriteCsvAtomic((fs::path(out_dir) / "forces.csv").string(), forces);
@@ -398,15 +418,15 @@ FlowRunResult RunFlowCase(const FlowCase& c, const std::string& out_dir, bool pr
                {"quadrilaterals", mesh.num_quadrilaterals()},
                {"faces", mesh.num_faces()},
                {"description", mesh.Describe()}};
-  j["reference"] = {{"length_m", ref.length_m},
-                    {"velocity_mps", ref.velocity_mps},
-                    {"density_kg_m3", ref.density_kg_m3},
-                    {"sound_speed_mps", ref.sound_speed_mps},
-                    {"mach", ref.velocity_mps / ref.sound_speed_mps},
-                    {"reynolds", fo.gas.viscous() ? ref.density_kg_m3 * ref.velocity_mps *
-                                                        ref.length_m /
-                                                        fo.gas.Viscosity(o.freestream.temperature_k)
-                                                  : 0.0}};
+  j["reference"] = {
+      {"length_m", ref.length_m},
+      {"velocity_mps", ref.velocity_mps},
+      {"density_kg_m3", ref.density_kg_m3},
+      {"sound_speed_mps", ref.sound_speed_mps},
+      {"mach", ref.velocity_mps / ref.sound_speed_mps},
+      {"reynolds", fo.gas.viscous() ? ref.density_kg_m3 * ref.velocity_mps * ref.length_m /
+                                          fo.gas.Viscosity(o.freestream.temperature_k)
+                                    : 0.0}};
   j["time_scheme"] = NameOf(TimeSchemeNames(), fo.time.scheme);
   j["end_time_s"] = solver.time();
   j["steps"] = step_t.size();
@@ -431,7 +451,8 @@ FlowRunResult RunFlowCase(const FlowCase& c, const std::string& out_dir, bool pr
                               {"lift_frequency_hz", f},
                               {"strouhal", f * ref.length_m / ref.velocity_mps}};
   }
-  j["wall_time_s"] = std::chrono::duration<double>(std::chrono::steady_clock::now() - wall_start).count();
+  j["wall_time_s"] =
+      std::chrono::duration<double>(std::chrono::steady_clock::now() - wall_start).count();
   WriteTextFileAtomic((fs::path(out_dir) / "case.yaml").string(), c.text);
   WriteJsonAtomic((fs::path(out_dir) / "summary.json").string(), j);
   return result;

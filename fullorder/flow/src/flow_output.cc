@@ -22,15 +22,18 @@ void WriteVtu(const std::string& path, const FlowSolver& solver) {
                "<DataArray type=\"Float64\" NumberOfComponents=\"3\" format=\"ascii\">\n",
                solver.time(), mesh.num_nodes(), mesh.num_cells());
   for (const Vec2& p : mesh.nodes()) std::fprintf(f, "%.12g %.12g 0\n", p.x(), p.y());
-  std::fprintf(f, "</DataArray>\n</Points>\n<Cells>\n"
-                  "<DataArray type=\"Int32\" Name=\"connectivity\" format=\"ascii\">\n");
+  std::fprintf(f,
+               "</DataArray>\n</Points>\n<Cells>\n"
+               "<DataArray type=\"Int32\" Name=\"connectivity\" format=\"ascii\">\n");
   for (int c = 0; c < mesh.num_cells(); ++c) {
-    for (int k = 0; k < mesh.cell_node_count(c); ++k) std::fprintf(f, "%d ", mesh.cell_nodes_begin(c)[k]);
+    for (int k = 0; k < mesh.cell_node_count(c); ++k)
+      std::fprintf(f, "%d ", mesh.cell_nodes_begin(c)[k]);
     std::fprintf(f, "\n");
   }
   std::fprintf(f, "</DataArray>\n<DataArray type=\"Int32\" Name=\"offsets\" format=\"ascii\">\n");
   int offset = 0;
-  for (int c = 0; c < mesh.num_cells(); ++c) std::fprintf(f, "%d\n", offset += mesh.cell_node_count(c));
+  for (int c = 0; c < mesh.num_cells(); ++c)
+    std::fprintf(f, "%d\n", offset += mesh.cell_node_count(c));
   std::fprintf(f, "</DataArray>\n<DataArray type=\"UInt8\" Name=\"types\" format=\"ascii\">\n");
   for (int c = 0; c < mesh.num_cells(); ++c)
     std::fprintf(f, "%d\n", mesh.cell_node_count(c) == 3 ? 5 : 9);  // VTK_TRIANGLE, VTK_QUAD
@@ -41,7 +44,9 @@ void WriteVtu(const std::string& path, const FlowSolver& solver) {
     std::fprintf(f, "</DataArray>\n");
   };
   scalar("density", [&](int c) { return w(0, c); });
-  std::fprintf(f, "<DataArray type=\"Float64\" Name=\"velocity\" NumberOfComponents=\"3\" format=\"ascii\">\n");
+  std::fprintf(
+      f,
+      "<DataArray type=\"Float64\" Name=\"velocity\" NumberOfComponents=\"3\" format=\"ascii\">\n");
   for (int c = 0; c < mesh.num_cells(); ++c) std::fprintf(f, "%.8g %.8g 0\n", w(1, c), w(2, c));
   std::fprintf(f, "</DataArray>\n");
   scalar("pressure", [&](int c) { return w(3, c); });
@@ -59,7 +64,8 @@ void WritePvd(const std::string& path, const std::vector<std::pair<double, std::
       "<?xml version=\"1.0\"?>\n<VTKFile type=\"Collection\" version=\"0.1\">\n<Collection>\n";
   char line[512];
   for (const auto& [t, name] : files) {
-    std::snprintf(line, sizeof line, "<DataSet timestep=\"%.12g\" file=\"%s\"/>\n", t, name.c_str());
+    std::snprintf(line, sizeof line, "<DataSet timestep=\"%.12g\" file=\"%s\"/>\n", t,
+                  name.c_str());
     text += line;
   }
   text += "</Collection>\n</VTKFile>\n";
@@ -75,7 +81,8 @@ void WriteFieldsHdf5(const std::string& path, const FlowSolver& solver) {
   h5.WriteMatrix("/mesh/nodes", nodes, mesh.num_nodes(), 2);
   std::vector<int> cells(4 * static_cast<size_t>(mesh.num_cells()), -1);
   for (int c = 0; c < mesh.num_cells(); ++c)
-    for (int k = 0; k < mesh.cell_node_count(c); ++k) cells[4 * c + k] = mesh.cell_nodes_begin(c)[k];
+    for (int k = 0; k < mesh.cell_node_count(c); ++k)
+      cells[4 * c + k] = mesh.cell_nodes_begin(c)[k];
   h5.WriteIntMatrix("/mesh/cells", cells, mesh.num_cells(), 4);
   std::vector<double> u(4 * static_cast<size_t>(mesh.num_cells()));
   for (int c = 0; c < mesh.num_cells(); ++c)
@@ -83,7 +90,8 @@ void WriteFieldsHdf5(const std::string& path, const FlowSolver& solver) {
   h5.WriteMatrix("/fields/conservative", u, mesh.num_cells(), 4);
   h5.WriteAttribute("/fields", "time_s", solver.time());
   h5.WriteAttribute("/fields", "gamma", solver.options().gas.gamma);
-  h5.WriteAttribute("/fields", "gas_constant_j_per_kg_k", solver.options().gas.gas_constant_j_per_kg_k);
+  h5.WriteAttribute("/fields", "gas_constant_j_per_kg_k",
+                    solver.options().gas.gas_constant_j_per_kg_k);
   h5.Commit();
 }
 

@@ -173,8 +173,10 @@ FlowSolver::FlowSolver(const Mesh& mesh, const FlowOptions& options,
     PANTO_CHECK(!needs_state || bc.state, "boundary condition " +
                                               NameOf(BoundaryKindNames(), bc.kind) + " on '" +
                                               bc.group + "' needs an outside state");
-    PANTO_CHECK(bc.wall_temperature_k >= 0, "boundary group '" + bc.group +
-                                                "': wall temperature must be >= 0 (0 = adiabatic)");
+    PANTO_CHECK(bc.relaxation_per_s >= 0,
+                "boundary group '" + bc.group + "': relaxation rate must be >= 0 (0 = imposed)");
+    PANTO_CHECK(bc.wall_temperature_k >= 0,
+                "boundary group '" + bc.group + "': wall temperature must be >= 0 (0 = adiabatic)");
     assigned[g] = true;
     bc_[g] = std::move(bc);
   }
@@ -194,6 +196,7 @@ FlowSolver::FlowSolver(const Mesh& mesh, const FlowOptions& options,
     m->setZero(4, nc);
   flux_.setZero(4, nf);
   boundary_w_.setZero(4, nb);
+  incoming_.assign(nb, 0.0);
   gradient_.assign(nc, Mat24::Zero());
   spectral_.assign(nf, 0.0);
   spectral_sum_.assign(nc, 0.0);
@@ -210,7 +213,7 @@ FlowSolver::FlowSolver(const Mesh& mesh, const FlowOptions& options,
     Eigen::Matrix2d a = Eigen::Matrix2d::Zero();
     for (int k = 0; k < mesh.cell_face_count(c); ++k) {
       const Face& f = mesh.face(mesh.cell_faces_begin(c)[k]);
-      const Vec2 d = f.boundary() ? f.from_left
+      const Vec2 d = f.boundary()  ? f.from_left
                      : f.left == c ? Vec2(f.from_left - f.from_right)
                                    : Vec2(f.from_right - f.from_left);
       a += d * d.transpose() / d.squaredNorm();
@@ -265,6 +268,8 @@ void FlowSolver::Initialize(const StateFunction& primitive, double t0_s) {
   time_s_ = t0_s;
   steps_taken_ = 0;
   dt_previous_ = 0;
+  ComputePrimitives(u_);
+  ResetIncomingCharacteristics();
   Evaluate(u_, time_s_, residual_);
   evaluated_current_ = true;
 }
@@ -278,7 +283,7 @@ void FlowSolver::ComputePrimitives(const Eigen::Matrix4Xd& u) {
 
 void FlowSolver::ComputeBoundaryStates(double t) {
   const double gamma = options_.gas.gamma, rgas = options_.gas.gas_constant_j_per_kg_k;
-  const int first = mesh_.num_interior_faces(), nf = mesh_.num_faces();
+  const int first = mesh_.num_interior_faces();
   for (size_t g = 0; g < bc_.size(); ++g) {
     const BoundaryCondition& bc = bc_[g];
     const BoundaryGroup& group = mesh_.groups()[g];
@@ -318,19 +323,32 @@ void FlowSolver::ComputeBoundaryStates(double t) {
         }
         case BoundaryKind::kInflow: {
           // Velocity and temperature imposed; the pressure from the outgoing acoustic
-          // characteristic, p + rho c u_n = const along u_n + c.
+          // characteristic, p + rho c u_n = const along u_n + c. Relaxed: the incoming one,
+          // p - rho c u_n, is held instead and the normal velocity follows from both.
           const State we = bc.state(face.centroid, t);
-          const double unb = we[1] * n.x() + we[2] * n.y();
-          const double p = wi[3] + wi[0] * ci * (uni - unb);
           const double temperature = we[3] / (we[0] * rgas);
-          wb = State(p / (rgas * temperature), we[1], we[2], p);
+          double unb = we[1] * n.x() + we[2] * n.y();
+          const double outgoing = wi[3] + wi[0] * ci * uni;
+          double p = outgoing - wi[0] * ci * unb;
+          if (bc.relaxation_per_s > 0) {
+            const double incoming = incoming_[f - first];
+            p = 0.5 * (outgoing + incoming);
+            const double target = unb;
+            unb = (outgoing - incoming) / (2 * wi[0] * ci);
+            wb = State(p / (rgas * temperature), we[1] + (unb - target) * n.x(),
+                       we[2] + (unb - target) * n.y(), p);
+          } else {
+            wb = State(p / (rgas * temperature), we[1], we[2], p);
+          }
           break;
         }
         case BoundaryKind::kOutflow: {
           if (uni >= ci) break;  // supersonic: everything from inside
           // Pressure imposed; entropy, tangential velocity and the outgoing acoustic
           // characteristic from inside.
-          const double p = bc.state(face.centroid, t)[3];
+          const double outgoing = wi[3] + wi[0] * ci * uni;
+          const double p = bc.relaxation_per_s > 0 ? 0.5 * (outgoing + incoming_[f - first])
+                                                   : bc.state(face.centroid, t)[3];
           const double unb = uni + (wi[3] - p) / (wi[0] * ci);
           const double rho = wi[0] * std::pow(p / wi[3], 1 / gamma);
           wb = State(rho, wi[1] + (unb - uni) * n.x(), wi[2] + (unb - uni) * n.y(), p);
@@ -351,7 +369,46 @@ void FlowSolver::ComputeBoundaryStates(double t) {
       boundary_w_.col(f - first) = wb;
     }
   }
-  (void)nf;
+}
+
+void FlowSolver::ResetIncomingCharacteristics() {
+  const double gamma = options_.gas.gamma;
+  const int first = mesh_.num_interior_faces();
+  for (int f = first; f < mesh_.num_faces(); ++f) {
+    const Face& face = mesh_.face(f);
+    const State wi = w_.col(face.left);
+    const double c = std::sqrt(gamma * wi[3] / wi[0]);
+    incoming_[f - first] = wi[3] - wi[0] * c * (wi[1] * face.normal.x() + wi[2] * face.normal.y());
+  }
+}
+
+bool FlowSolver::RelaxIncomingCharacteristics(double dt) {
+  bool any = false;
+  // After a step the boundary states are those of the final state (its last evaluation).
+  const double gamma = options_.gas.gamma;
+  const int first = mesh_.num_interior_faces();
+  for (size_t g = 0; g < bc_.size(); ++g) {
+    const BoundaryCondition& bc = bc_[g];
+    if (bc.relaxation_per_s <= 0) continue;
+    any = true;
+    const double rate = std::min(1.0, bc.relaxation_per_s * dt);
+    const BoundaryGroup& group = mesh_.groups()[g];
+    for (int f = group.first_face; f < group.end_face; ++f) {
+      const Face& face = mesh_.face(f);
+      const State wb = boundary_w_.col(f - first);
+      const State target = bc.state(face.centroid, time_s_);
+      if (bc.kind == BoundaryKind::kOutflow) {
+        incoming_[f - first] -= 2 * rate * (wb[3] - target[3]);
+      } else if (bc.kind == BoundaryKind::kInflow) {
+        const State wi = w_.col(face.left);
+        const double rho_c = wi[0] * std::sqrt(gamma * wi[3] / wi[0]);
+        const double un = wb[1] * face.normal.x() + wb[2] * face.normal.y();
+        const double un_target = target[1] * face.normal.x() + target[2] * face.normal.y();
+        incoming_[f - first] += 2 * rate * rho_c * (un - un_target);
+      }
+    }
+  }
+  return any;
 }
 
 void FlowSolver::ComputeGradients() {
@@ -399,7 +456,7 @@ void FlowSolver::ComputeLimiters() {
     const int count = mesh_.cell_face_count(c);
     for (int k = 0; k < count; ++k) {
       const Face& f = mesh_.face(faces[k]);
-      const State other = f.boundary() ? State(boundary_w_.col(faces[k] - first))
+      const State other = f.boundary()  ? State(boundary_w_.col(faces[k] - first))
                           : f.left == c ? State(w_.col(f.right))
                                         : State(w_.col(f.left));
       lo = lo.cwiseMin(other);
@@ -428,7 +485,7 @@ void FlowSolver::ComputeLimiters() {
   }
 }
 
-void FlowSolver::ComputeFluxes(double t) {
+void FlowSolver::ComputeFluxes() {
   const GasOptions& gas = options_.gas;
   const double gamma = gas.gamma, rgas = gas.gas_constant_j_per_kg_k;
   const bool second = options_.numerics.second_order, viscous = gas.viscous();
@@ -469,8 +526,8 @@ void FlowSolver::ComputeFluxes(double t) {
       const Vec2 gt = corrected(
           0.5 * (TemperatureGradient(a, ga, rgas) + TemperatureGradient(b, gb, rgas)), tb - ta);
       const double tf = 0.5 * (ta + tb), mu = gas.Viscosity(tf);
-      flux -= ViscousFlux(gu, gv, gt, 0.5 * (a[1] + b[1]), 0.5 * (a[2] + b[2]), mu,
-                          mu * cp_over_pr, true, f.normal);
+      flux -= ViscousFlux(gu, gv, gt, 0.5 * (a[1] + b[1]), 0.5 * (a[2] + b[2]), mu, mu * cp_over_pr,
+                          true, f.normal);
     }
     flux_.col(fi) = flux * f.length;
   }
@@ -518,7 +575,6 @@ void FlowSolver::ComputeFluxes(double t) {
     force_p_[b] = (p_face - p_ref) * f.length * f.normal;
     force_v_[b] = viscous_force;
   }
-  (void)t;
 }
 
 void FlowSolver::GatherResidual(Eigen::Matrix4Xd& r) const {
@@ -583,7 +639,7 @@ void FlowSolver::Evaluate(const Eigen::Matrix4Xd& u, double t, Eigen::Matrix4Xd&
   ComputeBoundaryStates(t);
   if (options_.numerics.second_order || options_.gas.viscous()) ComputeGradients();
   if (options_.numerics.second_order) ComputeLimiters();
-  ComputeFluxes(t);
+  ComputeFluxes();
   GatherResidual(r);
 }
 
@@ -605,16 +661,14 @@ double FlowSolver::UnsteadyNorm(const Eigen::Matrix4Xd& r) const {
   const ReferenceOptions& ref = options_.reference;
   const double rho = ref.density_kg_m3, c = ref.sound_speed_mps;
   // Acoustic scales for the conservative variables, times the convective rate U/L.
-  const State inv_scale =
-      State(1 / rho, 1 / (rho * c), 1 / (rho * c), 1 / (rho * c * c)) * ref.length_m /
-      ref.velocity_mps;
+  const State inv_scale = State(1 / rho, 1 / (rho * c), 1 / (rho * c), 1 / (rho * c * c)) *
+                          ref.length_m / ref.velocity_mps;
   const int nc = mesh_.num_cells();
-  std::vector<double>& terms = const_cast<std::vector<double>&>(norm_terms_);
 #pragma omp parallel for num_threads(threads_) schedule(static)
   for (int k = 0; k < nc; ++k)
-    terms[k] = (r.col(k).cwiseProduct(inv_scale) / mesh_.cell_area(k)).squaredNorm();
+    norm_terms_[k] = (r.col(k).cwiseProduct(inv_scale) / mesh_.cell_area(k)).squaredNorm();
   double sum = 0;
-  for (int k = 0; k < nc; ++k) sum += terms[k];  // fixed order: reproducible
+  for (int k = 0; k < nc; ++k) sum += norm_terms_[k];  // fixed order: reproducible
   return std::sqrt(sum / nc);
 }
 
@@ -644,11 +698,10 @@ StepReport FlowSolver::StepRk3(double dt) {
   u_n_ = u_;
   if (!evaluated_current_) Evaluate(u_, time_s_, residual_);
   auto update = [&](double a, double b, const Eigen::Matrix4Xd& base, Eigen::Matrix4Xd& out) {
-    // out = a * u_n + b * (base - dt R / area)
+  // out = a * u_n + b * (base - dt R / area)
 #pragma omp parallel for num_threads(threads_) schedule(static)
     for (int c = 0; c < nc; ++c)
-      out.col(c) = a * u_n_.col(c) +
-                   b * (base.col(c) - dt / mesh_.cell_area(c) * residual_.col(c));
+      out.col(c) = a * u_n_.col(c) + b * (base.col(c) - dt / mesh_.cell_area(c) * residual_.col(c));
   };
   update(0.0, 1.0, u_n_, u_stage_);
   Evaluate(u_stage_, time_s_ + dt, residual_);
@@ -666,6 +719,8 @@ StepReport FlowSolver::StepRk3(double dt) {
   ++steps_taken_;
   dt_previous_ = dt;
   Evaluate(u_, time_s_, residual_);
+  if (RelaxIncomingCharacteristics(dt))
+    Evaluate(u_, time_s_, residual_);  // with the relaxed boundaries: the next step's first stage
   evaluated_current_ = true;
   report.time_s = time_s_;
   return report;
@@ -701,8 +756,8 @@ StepReport FlowSolver::StepDualTime(double dt) {
     Evaluate(u_, t_new, residual_);
 #pragma omp parallel for num_threads(threads_) schedule(static)
     for (int c = 0; c < nc; ++c)
-      residual_.col(c) += mesh_.cell_area(c) / dt *
-                          (a0 * u_.col(c) + a1 * u_n_.col(c) + a2 * u_nm1_.col(c));
+      residual_.col(c) +=
+          mesh_.cell_area(c) / dt * (a0 * u_.col(c) + a1 * u_n_.col(c) + a2 * u_nm1_.col(c));
     norm = UnsteadyNorm(residual_);
     if (iteration == 0) norm0 = norm;
     if (norm <= options_.time.inner_tolerance * norm0 || norm < 1e-14) break;
@@ -725,7 +780,8 @@ StepReport FlowSolver::StepDualTime(double dt) {
         if (lower ? colour_of_[other] >= colour : colour_of_[other] <= colour) continue;
         const Vec2 n = f.left == c ? f.normal : Vec2(-f.normal);
         const State uo = u_.col(other), duo = du_.col(other);
-        const State df = EulerFluxConservative(uo + duo, n, gamma) - EulerFluxConservative(uo, n, gamma);
+        const State df =
+            EulerFluxConservative(uo + duo, n, gamma) - EulerFluxConservative(uo, n, gamma);
         sum += 0.5 * (df * f.length - spectral_[fi] * duo);
       }
       return sum;
@@ -767,6 +823,7 @@ StepReport FlowSolver::StepDualTime(double dt) {
   dt_previous_ = dt;
   time_s_ = t_new;
   ++steps_taken_;
+  RelaxIncomingCharacteristics(dt);
   // The last evaluation was at the final state and time: forces and gradients are current, but
   // residual_ holds the unsteady residual, so the next explicit use must re-evaluate.
   evaluated_current_ = false;

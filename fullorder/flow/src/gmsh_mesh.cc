@@ -233,8 +233,8 @@ void BuildCylinderChannel(const CylinderChannelOptions& c) {
   for (int k = 0; k < 4; ++k) {
     const double angle = std::numbers::pi * (0.25 + 0.5 * k);
     inner_pt[k] = geo::addPoint(cx + radius * std::cos(angle), cy + radius * std::sin(angle), 0);
-    outer_pt[k] = geo::addPoint(cx + outer * std::cos(angle), cy + outer * std::sin(angle), 0,
-                                ring_spacing);
+    outer_pt[k] =
+        geo::addPoint(cx + outer * std::cos(angle), cy + outer * std::sin(angle), 0, ring_spacing);
   }
   int inner_arc[4], outer_arc[4], spoke[4];
   for (int k = 0; k < 4; ++k) {
@@ -248,7 +248,8 @@ void BuildCylinderChannel(const CylinderChannelOptions& c) {
     geo::mesh::setTransfiniteCurve(inner_arc[k], per_quarter + 1);
     geo::mesh::setTransfiniteCurve(outer_arc[k], per_quarter + 1);
     geo::mesh::setTransfiniteCurve(spoke[k], c.layers + 1, "Progression", c.layer_growth);
-    const int loop = geo::addCurveLoop({inner_arc[k], spoke[(k + 1) % 4], -outer_arc[k], -spoke[k]});
+    const int loop =
+        geo::addCurveLoop({inner_arc[k], spoke[(k + 1) % 4], -outer_arc[k], -spoke[k]});
     const int block = geo::addPlaneSurface({loop});
     geo::mesh::setTransfiniteSurface(block);
     geo::mesh::setRecombine(2, block);
@@ -313,8 +314,9 @@ MeshData ReadMshFile(const std::string& path) {
     gmsh::open(path);
     MeshData data = ExtractModel(path);
     PANTO_CHECK(!data.group_names.empty(),
-                path + ": the mesh has no physical curves; name every boundary curve with a "
-                       "physical group (inlet, outlet, wall names)");
+                path +
+                    ": the mesh has no physical curves; name every boundary curve with a "
+                    "physical group (inlet, outlet, wall names)");
     return data;
   });
 }
@@ -341,7 +343,8 @@ void WriteMshFile(const MeshData& data, const std::string& path) {
         tags.push_back(next++);
         for (int n : cell) nodes.push_back(static_cast<std::size_t>(n) + 1);
       }
-      if (!tags.empty()) gmsh::model::mesh::addElementsByType(surface, per == 3 ? 2 : 3, tags, nodes);
+      if (!tags.empty())
+        gmsh::model::mesh::addElementsByType(surface, per == 3 ? 2 : 3, tags, nodes);
     }
     for (size_t g = 0; g < data.group_names.size(); ++g) {
       const int curve = gmsh::model::addDiscreteEntity(1);

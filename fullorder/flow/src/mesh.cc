@@ -14,7 +14,9 @@ namespace {
 
 double Cross(const Vec2& a, const Vec2& b) { return a.x() * b.y() - a.y() * b.x(); }
 
-std::string PointText(const Vec2& p) { return "(" + FormatReal(p.x()) + ", " + FormatReal(p.y()) + ")"; }
+std::string PointText(const Vec2& p) {
+  return "(" + FormatReal(p.x()) + ", " + FormatReal(p.y()) + ")";
+}
 
 // Signed area of a polygon (positive when counter-clockwise).
 double SignedArea(const std::vector<Vec2>& nodes, const std::vector<int>& cell) {
@@ -27,6 +29,51 @@ double SignedArea(const std::vector<Vec2>& nodes, const std::vector<int>& cell) 
 uint64_t EdgeKey(int a, int b) {
   const auto lo = static_cast<uint64_t>(std::min(a, b)), hi = static_cast<uint64_t>(std::max(a, b));
   return lo << 32 | hi;
+}
+
+// Position of (x, y) in [0, n)^2 along a Hilbert curve (n a power of two).
+uint64_t HilbertIndex(uint32_t n, uint32_t x, uint32_t y) {
+  uint64_t d = 0;
+  for (uint32_t s = n / 2; s > 0; s /= 2) {
+    const uint32_t rx = (x & s) > 0, ry = (y & s) > 0;
+    d += static_cast<uint64_t>(s) * s * ((3 * rx) ^ ry);
+    if (ry == 0) {
+      if (rx == 1) {
+        x = s - 1 - (x & (s - 1)) + (x & ~(s - 1));
+        y = s - 1 - (y & (s - 1)) + (y & ~(s - 1));
+        x &= n - 1, y &= n - 1;
+      }
+      std::swap(x, y);
+    }
+  }
+  return d;
+}
+
+// The cells in the order of a Hilbert curve through their centres: neighbours in space are
+// neighbours in memory, which the face loops of the solver need (a mesh generator's own order
+// can scatter them and make every face a cache miss).
+std::vector<int> HilbertOrder(const MeshData& data) {
+  const size_t n = data.cells.size();
+  std::vector<Vec2> centre(n, Vec2::Zero());
+  Vec2 lo(1e300, 1e300), hi(-1e300, -1e300);
+  for (size_t c = 0; c < n; ++c) {
+    for (int node : data.cells[c]) centre[c] += data.nodes[node];
+    centre[c] /= static_cast<double>(data.cells[c].size());
+    lo = lo.cwiseMin(centre[c]);
+    hi = hi.cwiseMax(centre[c]);
+  }
+  const uint32_t grid = 1u << 16;
+  const double scale = (grid - 1) / std::max({hi.x() - lo.x(), hi.y() - lo.y(), 1e-300});
+  std::vector<std::pair<uint64_t, int>> keys(n);
+  for (size_t c = 0; c < n; ++c) {
+    const auto x = static_cast<uint32_t>((centre[c].x() - lo.x()) * scale);
+    const auto y = static_cast<uint32_t>((centre[c].y() - lo.y()) * scale);
+    keys[c] = {HilbertIndex(grid, x, y), static_cast<int>(c)};
+  }
+  std::stable_sort(keys.begin(), keys.end());
+  std::vector<int> order(n);
+  for (size_t k = 0; k < n; ++k) order[k] = keys[k].second;
+  return order;
 }
 
 struct RawFace {
@@ -43,6 +90,8 @@ Mesh Mesh::Build(const MeshData& data, const std::vector<PeriodicPair>& periodic
               src + ": boundary edges and their groups differ in number");
   Mesh m;
   m.source_ = src;
+  // Cells are checked in the file's numbering (messages name the file's cell) and stored in
+  // Hilbert order.
   m.nodes_ = data.nodes;
   const int n_nodes = static_cast<int>(data.nodes.size());
   const int n_cells = static_cast<int>(data.cells.size());
@@ -57,9 +106,8 @@ Mesh Mesh::Build(const MeshData& data, const std::vector<PeriodicPair>& periodic
                 src + ": cell " + std::to_string(c) + " has " + std::to_string(cell.size()) +
                     " nodes; only triangles and quadrilaterals are supported");
     for (int n : cell)
-      PANTO_CHECK(n >= 0 && n < n_nodes,
-                  src + ": cell " + std::to_string(c) + " refers to node " + std::to_string(n) +
-                      " of " + std::to_string(n_nodes));
+      PANTO_CHECK(n >= 0 && n < n_nodes, src + ": cell " + std::to_string(c) + " refers to node " +
+                                             std::to_string(n) + " of " + std::to_string(n_nodes));
     signed_area[c] = SignedArea(data.nodes, cell);
     if (signed_area[c] < 0) ++clockwise;
   }
@@ -69,22 +117,26 @@ Mesh Mesh::Build(const MeshData& data, const std::vector<PeriodicPair>& periodic
   m.cell_area_.resize(n_cells);
   m.cell_centroid_.resize(n_cells);
   for (int c = 0; c < n_cells; ++c) {
-    std::vector<int> cell = data.cells[c];
-    if (sign < 0) std::reverse(cell.begin(), cell.end());
+    const std::vector<int>& cell = data.cells[c];
     const double area = sign * signed_area[c];
     const Vec2 at = data.nodes[cell[0]];
-    PANTO_CHECK(area > 0, src + ": cell " + std::to_string(c) + " near " + PointText(at) +
-                              (area == 0 ? " has zero area" : " is inverted (signed area " +
-                                                                  FormatReal(area) + " m^2)"));
+    PANTO_CHECK(area > 0,
+                src + ": cell " + std::to_string(c) + " near " + PointText(at) +
+                    (area == 0 ? " has zero area"
+                               : " is inverted (signed area " + FormatReal(area) + " m^2)"));
     // Every corner must turn the same way, or a quadrilateral is a bow-tie or an arrowhead.
     for (size_t k = 0; k < cell.size(); ++k) {
       const Vec2& a = data.nodes[cell[k]];
       const Vec2& b = data.nodes[cell[(k + 1) % cell.size()]];
       const Vec2& d = data.nodes[cell[(k + 2) % cell.size()]];
-      PANTO_CHECK(Cross(b - a, d - b) > 0, src + ": cell " + std::to_string(c) + " near " +
-                                               PointText(at) +
-                                               " is not convex (a corner turns the wrong way)");
+      PANTO_CHECK(sign * Cross(b - a, d - b) > 0,
+                  src + ": cell " + std::to_string(c) + " near " + PointText(at) +
+                      " is not convex (a corner turns the wrong way)");
     }
+  }
+  for (int c : HilbertOrder(data)) {
+    std::vector<int> cell = data.cells[c];
+    if (sign < 0) std::reverse(cell.begin(), cell.end());
     m.cell_nodes_.insert(m.cell_nodes_.end(), cell.begin(), cell.end());
     m.cell_node_offsets_.push_back(static_cast<int>(m.cell_nodes_.size()));
   }
@@ -99,13 +151,15 @@ Mesh Mesh::Build(const MeshData& data, const std::vector<PeriodicPair>& periodic
     const int count = m.cell_node_count(c);
     for (int k = 0; k < count; ++k) {
       const int a = nodes[k], b = nodes[(k + 1) % count];
-      const auto [it, inserted] = edge_to_face.try_emplace(EdgeKey(a, b), static_cast<int>(raw.size()));
+      const auto [it, inserted] =
+          edge_to_face.try_emplace(EdgeKey(a, b), static_cast<int>(raw.size()));
       if (inserted) {
         raw.push_back({c, -1, a, b});
       } else {
         RawFace& f = raw[it->second];
         PANTO_CHECK(f.right < 0, src + ": the edge " + PointText(data.nodes[a]) + "-" +
-                                     PointText(data.nodes[b]) + " is shared by more than two cells");
+                                     PointText(data.nodes[b]) +
+                                     " is shared by more than two cells");
         PANTO_CHECK(f.n0 == b && f.n1 == a,
                     src + ": cells " + std::to_string(f.left) + " and " + std::to_string(c) +
                         " overlap (their shared edge runs the same way in both)");
@@ -128,10 +182,10 @@ Mesh Mesh::Build(const MeshData& data, const std::vector<PeriodicPair>& periodic
       if (unnamed++ == 0) unnamed_at = 0.5 * (data.nodes[raw[f].n0] + data.nodes[raw[f].n1]);
     }
   }
-  PANTO_CHECK(unnamed == 0, src + ": " + std::to_string(unnamed) +
-                                " boundary edges belong to no named boundary group (the first near " +
-                                PointText(unnamed_at) +
-                                "); give every boundary curve a physical group");
+  PANTO_CHECK(unnamed == 0,
+              src + ": " + std::to_string(unnamed) +
+                  " boundary edges belong to no named boundary group (the first near " +
+                  PointText(unnamed_at) + "); give every boundary curve a physical group");
 
   // Periodic pairs: match the faces of the two groups under the translation between them and
   // snap the second group's nodes onto the first's, translated. Generators place the nodes of
@@ -172,7 +226,8 @@ Mesh Mesh::Build(const MeshData& data, const std::vector<PeriodicPair>& periodic
     const double tolerance = 1e-6 * extent;
     for (int f : fa) {
       auto it = by_position.lower_bound(mid(f).dot(along) - tolerance);
-      const bool found = it != by_position.end() && (mid(it->second) - shift - mid(f)).norm() < tolerance;
+      const bool found =
+          it != by_position.end() && (mid(it->second) - shift - mid(f)).norm() < tolerance;
       PANTO_CHECK(found, src + ": the face of periodic group " + pair.first + " at " +
                              PointText(mid(f)) + " has no partner in " + pair.second +
                              " (the groups' nodes must match under a translation)");
@@ -289,7 +344,9 @@ double Mesh::min_cell_area() const {
   return *std::min_element(cell_area_.begin(), cell_area_.end());
 }
 
-double Mesh::total_area() const { return std::accumulate(cell_area_.begin(), cell_area_.end(), 0.0); }
+double Mesh::total_area() const {
+  return std::accumulate(cell_area_.begin(), cell_area_.end(), 0.0);
+}
 
 int Mesh::num_triangles() const {
   int n = 0;
@@ -301,8 +358,7 @@ std::string Mesh::Describe() const {
   std::string s = std::to_string(num_cells()) + " cells (" + std::to_string(num_triangles()) +
                   " triangles, " + std::to_string(num_quadrilaterals()) + " quadrilaterals), " +
                   std::to_string(num_faces()) + " faces; boundary groups:";
-  for (const auto& g : groups_)
-    s += " " + g.name + " " + std::to_string(g.end_face - g.first_face);
+  for (const auto& g : groups_) s += " " + g.name + " " + std::to_string(g.end_face - g.first_face);
   return s;
 }
 

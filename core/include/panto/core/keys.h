@@ -93,8 +93,7 @@ class KeySchema {
   void RealList(const std::string& name, std::vector<double>* field, const std::string& unit,
                 Range element_range, const std::string& doc);
   // A list of strings (names of mesh groups, say); the list may be empty.
-  void StringList(const std::string& name, std::vector<std::string>* field,
-                  const std::string& doc);
+  void StringList(const std::string& name, std::vector<std::string>* field, const std::string& doc);
 
   // An enumerated key, stored as an enum; `table` maps each value to its spelling in files.
   template <class Enum>

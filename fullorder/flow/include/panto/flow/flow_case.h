@@ -39,18 +39,19 @@ struct BoundaryOptions {
   std::vector<std::string> periodic;
   InflowProfile inflow_profile = InflowProfile::kUniform;
   double wall_temperature_k = 0;  // 0: adiabatic walls; > 0: isothermal at this temperature
+  double relaxation_per_s = 0;    // inflow/outflow: 0 imposed (reflecting), > 0 non-reflecting
 };
 
 struct FlowRunOptions {
-  std::string name;             // "" = the case file's stem
-  double dt_s = 1e-4;           // physical step (rk3: upper bound; the CFL limit may cut it)
-  double end_time_s = 1e-2;     // > dt_s
+  std::string name;               // "" = the case file's stem
+  double dt_s = 1e-4;             // physical step (rk3: upper bound; the CFL limit may cut it)
+  double end_time_s = 1e-2;       // > dt_s
   double statistics_start_s = 0;  // start of the window for summary statistics, < end_time_s
   std::vector<std::string> force_groups;  // "" = every wall group
   std::vector<double> probes_m;           // x0, y0, x1, y1, ...
-  double fields_every_s = 0;   // interval of VTU snapshots; 0 = the final field only
-  double reference_length_m = 1.0;     // coefficients and Strouhal number, > 0
-  double reference_velocity_mps = 0;   // 0 = the free-stream speed
+  double fields_every_s = 0;              // interval of VTU snapshots; 0 = the final field only
+  double reference_length_m = 1.0;        // coefficients and Strouhal number, > 0
+  double reference_velocity_mps = 0;      // 0 = the free-stream speed
 };
 
 struct FlowCaseOptions {

@@ -79,6 +79,13 @@ struct BoundaryCondition {
   // Wall: velocity of the wall (zero if unset). Its normal part must be zero on a fixed mesh.
   std::function<Vec2(double t_s)> wall_velocity;
   double wall_temperature_k = 0;  // wall: > 0 isothermal at this temperature, 0 adiabatic
+  // Inflow and outflow: 0 imposes the velocity (inflow) or pressure (outflow) exactly, which
+  // reflects every acoustic wave back into the domain. K > 0 (1/s) makes the boundary
+  // non-reflecting: the incoming acoustic characteristic p - rho c u_n is held through each
+  // step and relaxed towards the imposed value at the rate K after it (Rudy and Strikwerda;
+  // Poinsot and Lele's K = sigma c / L with sigma ~ 0.25), so waves much faster than 1/K leave
+  // while the mean velocity or pressure follows the imposed one.
+  double relaxation_per_s = 0;
 };
 
 // Force per unit span (N/m) on a boundary group, exerted by the fluid.
@@ -135,10 +142,14 @@ class FlowSolver {
 
  private:
   void ComputePrimitives(const Eigen::Matrix4Xd& u);
+  // Sets the incoming characteristic of relaxed boundaries from the current state, or relaxes
+  // it over a completed step of dt (false if no boundary is relaxed).
+  void ResetIncomingCharacteristics();
+  bool RelaxIncomingCharacteristics(double dt);
   void ComputeBoundaryStates(double t);
   void ComputeGradients();
   void ComputeLimiters();
-  void ComputeFluxes(double t);
+  void ComputeFluxes();
   void GatherResidual(Eigen::Matrix4Xd& r) const;
   void ComputeSpectralRadii();
   void Evaluate(const Eigen::Matrix4Xd& u, double t, Eigen::Matrix4Xd& r);
@@ -157,15 +168,16 @@ class FlowSolver {
 
   // Workspace, allocated once.
   Eigen::Matrix4Xd u_, u_n_, u_nm1_, u_stage_, w_, residual_, flux_, du_;
-  Eigen::Matrix4Xd boundary_w_;  // boundary state per boundary face
+  Eigen::Matrix4Xd boundary_w_;   // boundary state per boundary face
+  std::vector<double> incoming_;  // per boundary face: p - rho c u_n held by relaxed boundaries
   std::vector<Eigen::Matrix<double, 2, 4>> gradient_;  // column k: gradient of primitive k
   Eigen::Matrix4Xd limiter_;
   std::vector<Eigen::Matrix2d> lsq_inverse_;
-  std::vector<double> spectral_;      // per face: (|u.n| + c + viscous) * length, m^2/s
-  std::vector<double> spectral_sum_;  // per cell: sum over its faces
-  std::vector<double> spectral_boundary_;  // per cell: sum over its boundary faces
-  std::vector<Vec2> force_p_, force_v_;  // per boundary face
-  std::vector<double> norm_terms_;
+  std::vector<double> spectral_;            // per face: (|u.n| + c + viscous) * length, m^2/s
+  std::vector<double> spectral_sum_;        // per cell: sum over its faces
+  std::vector<double> spectral_boundary_;   // per cell: sum over its boundary faces
+  std::vector<Vec2> force_p_, force_v_;     // per boundary face
+  mutable std::vector<double> norm_terms_;  // per-cell terms of the residual norm
   std::vector<int> colour_cells_, colour_start_, colour_of_;
   bool evaluated_current_ = false;  // residual_ is R(u_) at time_s_
   State limiter_scale_sq_;

@@ -15,9 +15,9 @@ const EnumNames<MeshSource>& MeshSourceNames();
 // An axis-aligned rectangle meshed as a structured grid (Gmsh transfinite), of quadrilaterals
 // or of triangles (each square split alternately). Boundary groups: left, right, bottom, top.
 struct RectangleMeshOptions {
-  double x0_m = 0.0, y0_m = 0.0;  // lower-left corner
-  double length_m = 1.0;          // along x, > 0
-  double height_m = 1.0;          // along y, > 0
+  double x0_m = 0.0, y0_m = 0.0;   // lower-left corner
+  double length_m = 1.0;           // along x, > 0
+  double height_m = 1.0;           // along y, > 0
   int cells_x = 20, cells_y = 20;  // >= 1
   bool triangles = false;          // split every quadrilateral into two triangles
 };
@@ -30,13 +30,13 @@ struct CylinderChannelOptions {
   double length_m = 2.2, height_m = 0.41;
   double centre_x_m = 0.2, centre_y_m = 0.2;
   double diameter_m = 0.1;
-  int cells_around = 96;         // quadrilaterals round the cylinder, a multiple of 4
-  int layers = 14;               // quadrilateral layers in the ring, >= 1
+  int cells_around = 96;           // quadrilaterals round the cylinder, a multiple of 4
+  int layers = 14;                 // quadrilateral layers in the ring, >= 1
   double ring_thickness_m = 0.03;  // radial thickness of the quadrilateral ring
-  double layer_growth = 1.12;    // ratio of successive layer thicknesses, >= 1
-  double wake_size_m = 0.0075;   // triangle size from the cylinder to wake_length_m behind it
-  double wake_length_m = 1.0;    // length of the refined wake region behind the centre
-  double far_size_m = 0.02;      // triangle size elsewhere
+  double layer_growth = 1.12;      // ratio of successive layer thicknesses, >= 1
+  double wake_size_m = 0.0075;     // triangle size from the cylinder to wake_length_m behind it
+  double wake_length_m = 1.0;      // length of the refined wake region behind the centre
+  double far_size_m = 0.02;        // triangle size elsewhere
 };
 
 struct MeshOptions {
