@@ -108,3 +108,32 @@ TEST(FlowCase, CouetteWallShearIsTheExactForce) {
 
 }  // namespace
 }  // namespace panto::flow
+
+namespace panto::flow {
+namespace {
+
+TEST(FlowGas, SutherlandsLawAndTheGasLaw) {
+  GasOptions air;  // Sutherland: 1.716e-5 Pa s at 273.15 K, S = 110.4 K
+  // Tabulated viscosity of air (e.g. White, Viscous Fluid Flow, table A-2): 1.846e-5 Pa s at
+  // 300 K, 2.286e-5 at 400 K; Sutherland's law is within 0.5 % of them.
+  constexpr double kTableTolerance = 5e-3;
+  EXPECT_NEAR(air.Viscosity(273.15), 1.716e-5, 1e-20);
+  EXPECT_NEAR(air.Viscosity(300.0) / 1.846e-5, 1.0, kTableTolerance);
+  EXPECT_NEAR(air.Viscosity(400.0) / 2.286e-5, 1.0, kTableTolerance);
+  GasOptions constant = air;
+  constant.viscosity_law = ViscosityLaw::kConstant;
+  EXPECT_EQ(constant.Viscosity(400.0), air.viscosity_pa_s);
+  // Eq. 9: p = rho R T, and the conservative/primitive round trip.
+  const State w = PrimitiveFromTemperature(1.2, 30.0, -4.0, 293.15, air.gas_constant_j_per_kg_k);
+  EXPECT_NEAR(w[3], 1.2 * 287.05 * 293.15, 1e-9);
+  const State back = ToPrimitive(ToConservative(w, air.gamma), air.gamma);
+  EXPECT_LT((back - w).cwiseAbs().maxCoeff(), 1e-10);
+  std::string error;
+  GasOptions bad = air;
+  bad.gamma = 1.0;
+  EXPECT_FALSE(bad.IsValid(&error));
+  EXPECT_NE(error.find("flow.gas.gamma = 1"), std::string::npos) << error;
+}
+
+}  // namespace
+}  // namespace panto::flow
