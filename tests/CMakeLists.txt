@@ -58,3 +58,10 @@ panto_gtest(flow_tests
   flow/test_flow_basic.cc
   flow/test_flow_convergence.cc
   flow/test_flow_case.cc)
+
+# Published benchmarks of the flow solver: minutes each, label `long` (not in the default suite).
+add_executable(flow_benchmark_tests flow/test_flow_benchmarks.cc)
+target_link_libraries(flow_benchmark_tests PRIVATE panto::fullorder GTest::gtest GTest::gtest_main
+                                                   $<BUILD_INTERFACE:panto_warnings>)
+target_compile_definitions(flow_benchmark_tests PRIVATE PANTO_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+gtest_discover_tests(flow_benchmark_tests PROPERTIES LABELS long TIMEOUT 3600 DISCOVERY_TIMEOUT 60)

@@ -197,46 +197,38 @@ void Hdf5Writer::WriteVector(const std::string& dataset, const std::vector<doubl
 }
 
 namespace {
+// Creates `dataset` (and its parent groups) and writes a row-major matrix of T; HDF5 errors
+// become panto::Error naming the file.
 template <class T>
-void WriteTyped(H5::H5File& file, const std::string& dataset, const std::vector<T>& values,
-                size_t rows, size_t cols, const H5::PredType& type) {
+void WriteTyped(Hdf5Writer::Impl& impl, const std::string& path, const std::string& dataset,
+                const std::vector<T>& values, size_t rows, size_t cols, const H5::PredType& type) {
   PANTO_ASSERT(values.size() == rows * cols);
-  const int rank = cols == 1 ? 1 : 2;
-  const hsize_t dims[2] = {rows, cols};
-  H5::DataSpace space(rank, dims);
-  H5::DataSet set = file.createDataSet(dataset, type, space);
-  if (!values.empty()) set.write(values.data(), type);
+  try {
+    impl.EnsureParents(dataset);
+    const int rank = cols == 1 ? 1 : 2;
+    const hsize_t dims[2] = {rows, cols};
+    H5::DataSpace space(rank, dims);
+    H5::DataSet set = impl.file.createDataSet(dataset, type, space);
+    if (!values.empty()) set.write(values.data(), type);
+  } catch (const H5::Exception& e) {
+    ThrowHdf5(path, e);
+  }
 }
 }  // namespace
 
 void Hdf5Writer::WriteMatrix(const std::string& dataset, const std::vector<double>& values,
                              size_t rows, size_t cols) {
-  try {
-    impl_->EnsureParents(dataset);
-    WriteTyped(impl_->file, dataset, values, rows, cols, H5::PredType::NATIVE_DOUBLE);
-  } catch (const H5::Exception& e) {
-    ThrowHdf5(path_, e);
-  }
+  WriteTyped(*impl_, path_, dataset, values, rows, cols, H5::PredType::NATIVE_DOUBLE);
 }
 
 void Hdf5Writer::WriteIntMatrix(const std::string& dataset, const std::vector<int>& values,
                                 size_t rows, size_t cols) {
-  try {
-    impl_->EnsureParents(dataset);
-    WriteTyped(impl_->file, dataset, values, rows, cols, H5::PredType::NATIVE_INT);
-  } catch (const H5::Exception& e) {
-    ThrowHdf5(path_, e);
-  }
+  WriteTyped(*impl_, path_, dataset, values, rows, cols, H5::PredType::NATIVE_INT);
 }
 
 void Hdf5Writer::WriteFloatMatrix(const std::string& dataset, const std::vector<float>& values,
                                   size_t rows, size_t cols) {
-  try {
-    impl_->EnsureParents(dataset);
-    WriteTyped(impl_->file, dataset, values, rows, cols, H5::PredType::NATIVE_FLOAT);
-  } catch (const H5::Exception& e) {
-    ThrowHdf5(path_, e);
-  }
+  WriteTyped(*impl_, path_, dataset, values, rows, cols, H5::PredType::NATIVE_FLOAT);
 }
 
 void Hdf5Writer::WriteString(const std::string& dataset, const std::string& text) {

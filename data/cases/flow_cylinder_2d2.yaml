@@ -38,8 +38,8 @@ flow:
     dt_s: 1.0e-4                  # about 100 steps per shedding period
     end_time_s: 0.23307852        # 80 D / U
     pseudo_cfl: 20
-    max_inner: 30
-    inner_tolerance: 1.0e-3
+    max_inner: 60                 # 30 leaves a 4 % phase lag in the shedding (docs/verification.md)
+    inner_tolerance: 5.0e-3
   output:
     force_groups: [cylinder]
     reference_length_m: 0.1

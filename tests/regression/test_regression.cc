@@ -61,11 +61,17 @@ std::vector<std::string> CasesWithAnswers() {
 INSTANTIATE_TEST_SUITE_P(Cases, Regression, ::testing::ValuesIn(CasesWithAnswers()),
                          [](const auto& param_info) { return param_info.param; });
 
+// Flow cases (panto flow) are checked against their published benchmark instead, by the
+// long-labelled tests of tests/flow/test_flow_benchmarks.cc.
+bool IsFlowCase(const fs::path& path) { return path.stem().string().rfind("flow_", 0) == 0; }
+
 TEST(Regression, EveryExampleCaseHasAnAnswerFile) {
-  for (const auto& e : fs::directory_iterator(kSource + "/data/cases"))
+  for (const auto& e : fs::directory_iterator(kSource + "/data/cases")) {
+    if (IsFlowCase(e.path())) continue;
     EXPECT_TRUE(
         fs::exists(kSource + "/tests/regression/answers/" + e.path().stem().string() + ".json"))
         << e.path();
+  }
 }
 
 }  // namespace

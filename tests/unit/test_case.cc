@@ -7,6 +7,7 @@
 #include "panto/core/case_file.h"
 #include "panto/core/error.h"
 #include "panto/coupling/case.h"
+#include "panto/flow/flow_case.h"
 
 namespace fs = std::filesystem;
 
@@ -43,7 +44,11 @@ TEST(Case, BuiltInDefaultLoads) {
 TEST(Case, EveryExampleCaseValidates) {
   for (const auto& entry : fs::directory_iterator(kSource + "/data/cases")) {
     SCOPED_TRACE(entry.path().string());
-    EXPECT_NO_THROW(LoadCase(entry.path().string(), {}));
+    // Flow cases (`panto flow`, named flow_*) have their own keys.
+    if (entry.path().stem().string().rfind("flow_", 0) == 0)
+      EXPECT_NO_THROW(flow::LoadFlowCase(entry.path().string(), {}));
+    else
+      EXPECT_NO_THROW(LoadCase(entry.path().string(), {}));
   }
 }
 

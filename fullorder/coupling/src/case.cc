@@ -92,16 +92,9 @@ Case LoadCase(const std::string& path, const std::vector<std::string>& overrides
                                      std::string("data/cases/") + kDefaultCase + ".yaml (built in)",
                                      std::filesystem::current_path().string(), schema)
                                : CaseFile::Load(path, schema);
-  for (const auto& o : overrides) file.Override(o);
-  file.ApplyTo(schema);
-  std::string error;
-  if (!c.options.IsValid(&error)) throw Error(file.source() + ": " + error);
-  c.name =
-      c.options.run.name.empty() ? (path.empty() ? kDefaultCase : file.name()) : c.options.run.name;
-  c.source = file.source();
-  c.text = file.text();
-  c.overrides = file.overrides();
-  c.effective = schema.EffectiveText();
+  static_cast<LoadedCaseFile&>(c) = ApplyAndValidate(file, schema, overrides, c.options);
+  if (path.empty()) c.name = kDefaultCase;
+  if (!c.options.run.name.empty()) c.name = c.options.run.name;
   return c;
 }
 

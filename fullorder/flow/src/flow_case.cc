@@ -153,15 +153,8 @@ FlowCase LoadFlowCase(const std::string& path, const std::vector<std::string>& o
   KeySchema schema;
   BindKeys(schema, &c.options);
   CaseFile file = CaseFile::Load(path, schema);
-  for (const auto& o : overrides) file.Override(o);
-  file.ApplyTo(schema);
-  std::string error;
-  if (!c.options.IsValid(&error)) throw Error(file.source() + ": " + error);
-  c.name = c.options.run.name.empty() ? file.name() : c.options.run.name;
-  c.source = file.source();
-  c.text = file.text();
-  c.overrides = file.overrides();
-  c.effective = schema.EffectiveText();
+  static_cast<LoadedCaseFile&>(c) = ApplyAndValidate(file, schema, overrides, c.options);
+  if (!c.options.run.name.empty()) c.name = c.options.run.name;
   return c;
 }
 

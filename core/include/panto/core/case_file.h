@@ -12,6 +12,7 @@
 
 #include <yaml-cpp/yaml.h>
 
+#include "panto/core/error.h"
 #include "panto/core/keys.h"
 
 namespace panto {
@@ -54,6 +55,24 @@ class CaseFile {
   std::vector<Value> values_;
   std::vector<std::string> overrides_;
 };
+
+// What a loaded case keeps of its file: the common tail of every case loader.
+struct LoadedCaseFile {
+  std::string name, source, text, effective;
+  std::vector<std::string> overrides;
+};
+
+// Applies `overrides` and every value of `file` to the fields bound in `schema`, then checks
+// `options.IsValid` (the options those fields belong to). Throws panto::Error naming the file.
+template <class Options>
+LoadedCaseFile ApplyAndValidate(CaseFile& file, const KeySchema& schema,
+                                const std::vector<std::string>& overrides, const Options& options) {
+  for (const auto& o : overrides) file.Override(o);
+  file.ApplyTo(schema);
+  std::string error;
+  if (!options.IsValid(&error)) throw Error(file.source() + ": " + error);
+  return {file.name(), file.source(), file.text(), schema.EffectiveText(), file.overrides()};
+}
 
 // Parses YAML text; a syntax error becomes panto::Error "SOURCE:LINE:COL: ...".
 YAML::Node ParseYaml(const std::string& text, const std::string& source);

@@ -92,8 +92,9 @@ class Hdf5Writer {
   void WriteAttribute(const std::string& object, const std::string& name, const std::string& value);
   void Commit();
 
+  struct Impl;  // the open file (io.cc)
+
  private:
-  struct Impl;
   std::string path_, temp_path_;
   Impl* impl_;
   bool committed_ = false;

@@ -58,14 +58,10 @@ struct CaseOptions {
 // Binds every key of `options` into `schema` (the one place the case's keys are declared).
 void BindKeys(KeySchema& schema, CaseOptions* options);
 
-// A loaded and validated case.
-struct Case {
-  std::string name;
-  std::string source;  // file path, or "(built-in default)"
-  std::string text;    // the YAML as written
-  std::vector<std::string> overrides;
+// A loaded and validated case: what LoadedCaseFile keeps (name, source, text as written,
+// overrides, every key's effective value, one per line) and the options.
+struct Case : LoadedCaseFile {
   CaseOptions options;
-  std::string effective;  // every key's value after loading, one per line
 };
 
 // Loads `path` ("" = the built-in default case), applies `overrides` ("key=value") and

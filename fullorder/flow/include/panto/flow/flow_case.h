@@ -13,6 +13,7 @@
 
 #include <nlohmann/json.hpp>
 
+#include "panto/core/case_file.h"
 #include "panto/core/keys.h"
 #include "panto/flow/flow_solver.h"
 #include "panto/flow/gmsh_mesh.h"
@@ -68,11 +69,8 @@ struct FlowCaseOptions {
 
 void BindKeys(KeySchema& schema, FlowCaseOptions* options);
 
-struct FlowCase {
-  std::string name, source, text;
-  std::vector<std::string> overrides;
+struct FlowCase : LoadedCaseFile {
   FlowCaseOptions options;
-  std::string effective;
 };
 
 // Loads and validates a flow case file. Throws panto::Error with a one-line message.
