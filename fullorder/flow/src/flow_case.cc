@@ -289,8 +289,9 @@ FlowRunResult RunFlowCase(const FlowCase& c, const std::string& out_dir, bool pr
                     o.freestream.velocity_mps * drag_dir.y(), o.freestream.pressure_pa);
   solver.Initialize([w_inf](const Vec2&, double) { return w_inf; });
 
-  fs::create_directories(out_dir);
   std::error_code ec;
+  fs::create_directories(out_dir, ec);
+  if (ec) throw Error(out_dir + ": cannot create the output directory: " + ec.message());
   fs::remove(fs::path(out_dir) / "summary.json", ec);
   WriteMshFile(mesh_data, (fs::path(out_dir) / "mesh.msh").string());
 
