@@ -136,12 +136,6 @@ int Tunnel(const std::string& case_path, const std::vector<std::string>& overrid
   return 0;
 }
 
-// A flow case file (for `panto flow`) has a `flow:` section and nothing else.
-bool IsFlowCase(const std::string& path) {
-  const YAML::Node root = panto::ParseYaml(panto::ReadTextFile(path), path);
-  return root.IsMap() && root["flow"] && root.size() == 1;
-}
-
 int Flow(const std::string& case_path, const std::vector<std::string>& overrides,
          std::string out_dir, bool quiet) {
   const panto::flow::FlowCase c = panto::flow::LoadFlowCase(case_path, overrides);
@@ -184,7 +178,7 @@ int Flow(const std::string& case_path, const std::vector<std::string>& overrides
 }
 
 int Validate(const std::string& case_path, const std::vector<std::string>& overrides, bool quiet) {
-  if (IsFlowCase(case_path)) {
+  if (panto::flow::IsFlowCaseFile(case_path)) {
     const panto::flow::FlowCase c = panto::flow::LoadFlowCase(case_path, overrides);
     if (!quiet) std::printf("effective parameters:\n%s", c.effective.c_str());
     std::printf("%s: valid (flow case)\n", c.source.c_str());

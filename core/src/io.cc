@@ -58,6 +58,13 @@ void AtomicTextFile::Commit() {
   committed_ = true;
 }
 
+void OpenRunDirectory(const std::string& dir) {
+  std::error_code ec;
+  std::filesystem::create_directories(dir, ec);
+  if (ec) throw Error(dir + ": cannot create the output directory: " + ec.message());
+  std::filesystem::remove(std::filesystem::path(dir) / "summary.json", ec);
+}
+
 void WriteTextFileAtomic(const std::string& path, const std::string& text) {
   AtomicTextFile file(path);
   file.Write(text);

@@ -10,6 +10,7 @@
 #include <fstream>
 
 #include "panto/coupling/run.h"
+#include "panto/flow/flow_case.h"
 
 namespace fs = std::filesystem;
 
@@ -63,11 +64,9 @@ INSTANTIATE_TEST_SUITE_P(Cases, Regression, ::testing::ValuesIn(CasesWithAnswers
 
 // Flow cases (panto flow) are checked against their published benchmark instead, by the
 // long-labelled tests of tests/flow/test_flow_benchmarks.cc.
-bool IsFlowCase(const fs::path& path) { return path.stem().string().rfind("flow_", 0) == 0; }
-
 TEST(Regression, EveryExampleCaseHasAnAnswerFile) {
   for (const auto& e : fs::directory_iterator(kSource + "/data/cases")) {
-    if (IsFlowCase(e.path())) continue;
+    if (flow::IsFlowCaseFile(e.path().string())) continue;
     EXPECT_TRUE(
         fs::exists(kSource + "/tests/regression/answers/" + e.path().stem().string() + ".json"))
         << e.path();

@@ -44,8 +44,8 @@ TEST(Case, BuiltInDefaultLoads) {
 TEST(Case, EveryExampleCaseValidates) {
   for (const auto& entry : fs::directory_iterator(kSource + "/data/cases")) {
     SCOPED_TRACE(entry.path().string());
-    // Flow cases (`panto flow`, named flow_*) have their own keys.
-    if (entry.path().stem().string().rfind("flow_", 0) == 0)
+    // Flow cases (`panto flow`) have their own keys.
+    if (flow::IsFlowCaseFile(entry.path().string()))
       EXPECT_NO_THROW(flow::LoadFlowCase(entry.path().string(), {}));
     else
       EXPECT_NO_THROW(LoadCase(entry.path().string(), {}));

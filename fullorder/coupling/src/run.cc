@@ -372,13 +372,6 @@ TrackResult RunTrack(const Case& c, const std::string& out_dir) {
   return result;
 }
 
-void OpenRunDirectory(const std::string& dir) {
-  std::error_code ec;
-  fs::create_directories(dir, ec);
-  if (ec) throw Error(dir + ": cannot create the output directory: " + ec.message());
-  fs::remove(fs::path(dir) / "summary.json", ec);
-}
-
 void CloseRunDirectory(const std::string& dir, const Case& c, nlohmann::json* summary,
                        const std::vector<std::string>& warnings) {
   (*summary)["warnings"] = warnings;

@@ -148,6 +148,11 @@ bool FlowCaseOptions::IsValid(std::string* error) const {
   return true;
 }
 
+bool IsFlowCaseFile(const std::string& path) {
+  const YAML::Node root = ParseYaml(ReadTextFile(path), path);
+  return root.IsMap() && root.size() == 1 && root["flow"];
+}
+
 FlowCase LoadFlowCase(const std::string& path, const std::vector<std::string>& overrides) {
   FlowCase c;
   KeySchema schema;
@@ -289,10 +294,7 @@ FlowRunResult RunFlowCase(const FlowCase& c, const std::string& out_dir, bool pr
                     o.freestream.velocity_mps * drag_dir.y(), o.freestream.pressure_pa);
   solver.Initialize([w_inf](const Vec2&, double) { return w_inf; });
 
-  std::error_code ec;
-  fs::create_directories(out_dir, ec);
-  if (ec) throw Error(out_dir + ": cannot create the output directory: " + ec.message());
-  fs::remove(fs::path(out_dir) / "summary.json", ec);
+  OpenRunDirectory(out_dir);
   WriteMshFile(mesh_data, (fs::path(out_dir) / "mesh.msh").string());
 
   std::vector<double> time;

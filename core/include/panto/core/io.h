@@ -40,6 +40,11 @@ void CommitRename(const std::string& temp_path, const std::string& path);
 // A temporary name beside `path`: "path.tmp.PID".
 std::string TempPathFor(const std::string& path);
 
+// Creates the run directory `dir` (and its parents) and removes a summary.json left by an
+// earlier run, so that until the new summary is written last the directory does not look
+// complete. Throws panto::Error naming `dir` if it cannot be created.
+void OpenRunDirectory(const std::string& dir);
+
 // Writes `text` to `path` atomically.
 void WriteTextFileAtomic(const std::string& path, const std::string& text);
 // Writes `value` as indented JSON to `path` atomically.

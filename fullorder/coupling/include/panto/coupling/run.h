@@ -11,6 +11,7 @@
 
 #include <nlohmann/json.hpp>
 
+#include "panto/core/io.h"
 #include "panto/coupling/case.h"
 #include "panto/coupling/passage.h"
 #include "panto/vehicle/vertical_vehicle.h"
@@ -76,10 +77,10 @@ TunnelResult RunTunnel(const Case& c, const std::string& out_dir);
 nlohmann::json MakeSummary(const Case& c, const PassageSeries& series,
                            const PassageSummary& passage);
 
-// The run-directory protocol shared by `panto run`, `track` and `tunnel`: Open creates the
-// directory and removes any old summary.json (a stale summary would vouch for a run that did
-// not finish); Close writes the case as read and, last, summary.json with the warnings.
-void OpenRunDirectory(const std::string& dir);
+// The run-directory protocol shared by `panto run`, `track`, `tunnel` and `flow`: Open
+// (core/io.h) creates the directory and removes any old summary.json (a stale summary would
+// vouch for a run that did not finish); Close writes the case as read and, last, summary.json
+// with the warnings.
 void CloseRunDirectory(const std::string& dir, const Case& c, nlohmann::json* summary,
                        const std::vector<std::string>& warnings);
 

@@ -73,6 +73,10 @@ struct FlowCase : LoadedCaseFile {
   FlowCaseOptions options;
 };
 
+// Whether the case file at `path` is a flow case (its only section is `flow:`), to be run by
+// `panto flow` rather than `panto run`. Throws panto::Error for an unreadable file or bad YAML.
+bool IsFlowCaseFile(const std::string& path);
+
 // Loads and validates a flow case file. Throws panto::Error with a one-line message.
 FlowCase LoadFlowCase(const std::string& path, const std::vector<std::string>& overrides);
 
