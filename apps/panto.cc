@@ -145,7 +145,9 @@ int Flow(const std::string& case_path, const std::vector<std::string>& overrides
                 c.source.c_str(), c.effective.c_str());
     std::fflush(stdout);
   }
-  const panto::flow::FlowRunResult r = panto::flow::RunFlowCase(c, out_dir, /*progress=*/!quiet);
+  const panto::InflowSource inflow = panto::MakeFlowCaseInflow(c);
+  const panto::flow::FlowRunResult r =
+      panto::flow::RunFlowCase(c, out_dir, /*progress=*/!quiet, inflow.flow.get());
   const auto& j = r.summary;
   std::printf(
       "flow: %s; %d cells; %zu steps to t = %.6g s, inner iterations mean %.1f max %d, "
@@ -166,6 +168,24 @@ int Flow(const std::string& case_path, const std::vector<std::string>& overrides
           group.c_str(), f["cd"]["mean"].get<double>(), f["cd"]["max"].get<double>(),
           f["cl"]["mean"].get<double>(), f["cl"]["max"].get<double>(), f["cl"]["min"].get<double>(),
           f["lift_frequency_hz"].get<double>(), f["strouhal"].get<double>());
+  if (j.contains("panhead")) {
+    const auto& p = j["panhead"];
+    for (const char* part : {"strip_support", "bracket", "panhead"}) {
+      const auto& lift = p[std::string("lift_") + part + "_n"];
+      const auto& drag = p[std::string("drag_") + part + "_n"];
+      std::printf(
+          "  %-13s lift mean %8.2f std %7.2f max %8.2f min %8.2f N, dominant %.4g Hz | drag mean "
+          "%8.2f N\n",
+          part, lift["mean"].get<double>(), lift["std"].get<double>(), lift["max"].get<double>(),
+          lift["min"].get<double>(), p[std::string("lift_") + part + "_frequency_hz"].get<double>(),
+          drag["mean"].get<double>());
+    }
+    if (p.contains("plunge") && p["plunge"].contains("aero_damping_n_s_per_m"))
+      std::printf("  plunge of %s: aerodynamic damping %.4g N s/m (mean power %.4g W)\n",
+                  p["plunge"]["body"].get<std::string>().c_str(),
+                  p["plunge"]["aero_damping_n_s_per_m"].get<double>(),
+                  p["plunge"]["mean_power_w"].get<double>());
+  }
   if (j["steps_not_converged"].get<int>() > 0)
     std::fprintf(stderr,
                  "panto: warning: %d steps ended at flow.time.max_inner before the inner "

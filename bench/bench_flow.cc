@@ -79,3 +79,43 @@ BENCHMARK(BM_FlowDualTimeStep)
     ->MinTime(3.0);
 
 }  // namespace
+
+// The panhead in the open air (issue 5): one dual-time step of the default case
+// (data/cases/flow_panhead_open_360.yaml, Newton-Krylov inner solver) on its default mesh,
+// after the impulsive start. Reported as simulated seconds per wall second, whose inverse is
+// the wall time per simulated second (target <= 300 s on two cores). The whole case is timed by
+// bench/time_flow_panhead.sh.
+void BM_FlowPanheadStep(benchmark::State& state) {
+  static const CylinderSetup setup = [] {
+    panto::flow::FlowCase c =
+        panto::flow::LoadFlowCase(PANTO_SOURCE_DIR "/data/cases/flow_panhead_open_360.yaml", {});
+    panto::flow::Mesh mesh = panto::flow::Mesh::Build(panto::flow::MakeMeshData(c.options.mesh));
+    return CylinderSetup{std::move(c), std::move(mesh)};
+  }();
+  panto::flow::FlowOptions o = setup.c.options.flow;
+  o.reference = setup.c.options.Reference();
+  o.time.threads = static_cast<int>(state.range(0));
+  panto::flow::FlowSolver solver(setup.mesh, o,
+                                 panto::flow::MakeBoundaryConditions(setup.c.options, setup.mesh));
+  const panto::flow::State w(o.reference.density_kg_m3, o.reference.velocity_mps, 0.0,
+                             o.reference.pressure_pa);
+  solver.Initialize([w](const panto::flow::Vec2&, double) { return w; });
+  const double dt = setup.c.options.run.dt_s;
+  for (int k = 0; k < 100; ++k) solver.Step(dt);  // past the impulsive start
+  long krylov = 0, steps = 0;
+  for (auto _ : state) {
+    krylov += solver.Step(dt).krylov_iterations;
+    ++steps;
+  }
+  state.counters["cells"] = setup.mesh.num_cells();
+  state.counters["krylov_per_step"] = static_cast<double>(krylov) / static_cast<double>(steps);
+  // Simulated seconds per wall second; its inverse is the wall time per simulated second.
+  state.counters["simulated_s_per_wall_s"] =
+      benchmark::Counter(dt, benchmark::Counter::kIsIterationInvariantRate);
+}
+BENCHMARK(BM_FlowPanheadStep)
+    ->Arg(1)
+    ->Arg(2)
+    ->Unit(benchmark::kMillisecond)
+    ->UseRealTime()
+    ->MinTime(5.0);

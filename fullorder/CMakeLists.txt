@@ -20,6 +20,9 @@ add_library(panto_fullorder
   coupling/src/tunnel_run.cc
   flow/src/gas.cc
   flow/src/mesh.cc
+  flow/src/mesh_motion.cc
+  flow/src/panhead.cc
+  flow/src/cfd_aero.cc
   flow/src/gmsh_mesh.cc
   flow/src/flow_solver.cc
   flow/src/flow_output.cc

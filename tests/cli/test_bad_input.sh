@@ -153,5 +153,20 @@ expect_bad flow_probe_outside "probe 0 at (5, 5) m is outside the mesh" flow "$w
 expect_bad flow_odd_probes "give x, y pairs" flow "$work/channel.yaml" --set "flow.output.probes_m=[0.5]"
 expect_bad flow_end_before_dt "flow.time.end_time_s = 1e-05" flow "$work/channel.yaml" --set flow.time.end_time_s=1e-5
 
+# The panhead: bad geometry, motion and tunnel inflow (a coarse mesh: these fail before running).
+panhead="$src/data/cases/flow_panhead_open_360.yaml"
+coarse=(--set flow.mesh.panhead.near_size_m=0.05 --set flow.mesh.panhead.far_size_m=0.4)
+expect_bad panhead_strips_overlap "panhead.strip_spacing_m = 0.05" flow "$panhead" --set panhead.strip_spacing_m=0.05
+expect_bad panhead_unknown_body "flow.motion.plunge_body = 'wing'" flow "$panhead" --set flow.motion.plunge_body=wing
+expect_bad panhead_plunge_no_amplitude "needs amplitude_m > 0" flow "$panhead" --set flow.motion.plunge_body=bracket
+expect_bad panhead_plunge_inverts "displacing body 'bracket' by 0.3 m inverts the cell" flow "$panhead" "${coarse[@]}" \
+  --set flow.motion.plunge_body=bracket --set flow.motion.amplitude_m=0.3 --set flow.motion.frequency_hz=10
+expect_bad panhead_rings_touch "flow.mesh.panhead.ring_thickness_m = 0.05" flow "$panhead" --set flow.mesh.panhead.ring_thickness_m=0.05
+tunnel_fed="$src/data/cases/flow_panhead_tunnel_360.yaml"
+expect_bad panhead_tunnel_case_missing "no_such_case.yaml" flow "$tunnel_fed" --set flow.inflow.tunnel_case=no_such_case.yaml
+expect_bad panhead_tunnel_case_open_air "has run.inflow = open_air, not tunnel" flow "$tunnel_fed" \
+  --set "flow.inflow.tunnel_case=$src/data/cases/open_air_360_no_wind.yaml"
+expect_bad panhead_tunnel_past_end "runs past the end of the passage" flow "$tunnel_fed" --set flow.inflow.time_offset_s=7.99
+
 echo "$passes passed, $failures failed"
 [ "$failures" -eq 0 ]

@@ -84,6 +84,8 @@ for case_file in "$src"/data/cases/*.yaml; do
   grep -q 'cylinder_channel' "$case_file" && coarse+=(--set flow.mesh.cylinder.wake_size_m=0.03
       --set flow.mesh.cylinder.far_size_m=0.05 --set flow.mesh.cylinder.cells_around=32
       --set flow.mesh.cylinder.layers=4)
+  grep -q 'source: panhead' "$case_file" && coarse+=(--set flow.mesh.panhead.near_size_m=0.05
+      --set flow.mesh.panhead.far_size_m=0.4 --set flow.mesh.panhead.body_size_m=0.012)
   dir="$work/$name"
   problems=""
   "$panto" validate "$case_file" --quiet >/dev/null || problems+=" validate failed"

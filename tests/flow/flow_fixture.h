@@ -1,6 +1,7 @@
 // Helpers shared by the flow solver's tests: meshes, uniform states, error norms.
 #pragma once
 
+#include <algorithm>
 #include <cmath>
 #include <random>
 #include <string>
@@ -58,6 +59,18 @@ inline FlowOptions NonDimensional(double viscosity) {
   o.gas.viscosity_pa_s = viscosity;
   o.reference = {1.0, 1.0, 1.0, std::sqrt(1.4), 1.0};
   return o;
+}
+
+// Largest deviation of the conservative state from u_inf over the cells, relative to the
+// density, the momentum's magnitude (both components) and the energy of u_inf.
+inline double MaxDeviation(const FlowSolver& s, const State& u_inf) {
+  const double momentum = std::hypot(u_inf[1], u_inf[2]);
+  const State scale(u_inf[0], momentum, momentum, u_inf[3]);
+  double worst = 0;
+  for (int c = 0; c < s.mesh().num_cells(); ++c)
+    worst = std::max(
+        worst, ((s.conservative().col(c) - u_inf).cwiseQuotient(scale)).cwiseAbs().maxCoeff());
+  return worst;
 }
 
 inline BoundaryCondition Condition(const std::string& group, BoundaryKind kind,

@@ -16,14 +16,7 @@ using testing::Uniform;
 // Round-off: the residual of a uniform state is a sum of cancelling face fluxes of size p S.
 constexpr double kFreeStreamTolerance = 1e-12;
 
-double MaxDeviation(const FlowSolver& s, const State& u_inf) {
-  const State scale(1.0, std::sqrt(1.4), std::sqrt(1.4), 1.0 / 0.4 + 1.0);
-  double worst = 0;
-  for (int c = 0; c < s.mesh().num_cells(); ++c)
-    worst = std::max(
-        worst, ((s.conservative().col(c) - u_inf).cwiseQuotient(scale)).cwiseAbs().maxCoeff());
-  return worst;
-}
+using testing::MaxDeviation;
 
 TEST(FlowFreeStream, PreservedOnADistortedMixedMesh) {
   MeshData data = testing::Rectangle(1.0, 1.0, 16, 16, false);
@@ -123,18 +116,61 @@ TEST(FlowParallel, ResultsIndependentOfTheThreadCount) {
   MeshData data = testing::Rectangle(1.0, 1.0, 20, 20, true);
   testing::Distort(data, 0.05, 0.2);
   const Mesh mesh = Mesh::Build(data, {{"left", "right"}, {"bottom", "top"}});
-  Eigen::Matrix4Xd result[2];
-  for (int threads : {1, 2}) {
-    FlowOptions o = testing::NonDimensional(1e-3);
-    o.time.threads = threads;
-    FlowSolver s(mesh, o, {});
-    s.Initialize([](const Vec2& x, double) {
-      return State(1.0, 0.2 + 0.1 * std::sin(6.283 * x.y()), 0.1 * std::cos(6.283 * x.x()), 1.0);
-    });
-    for (int k = 0; k < 5; ++k) ASSERT_FALSE(s.Step(0.02).failed);
-    result[threads - 1] = s.conservative();
+  for (InnerSolver inner : {InnerSolver::kLuSgs, InnerSolver::kNewtonKrylov}) {
+    Eigen::Matrix4Xd result[2];
+    for (int threads : {1, 2}) {
+      FlowOptions o = testing::NonDimensional(1e-3);
+      o.time.threads = threads;
+      o.time.inner_solver = inner;
+      FlowSolver s(mesh, o, {});
+      s.Initialize([](const Vec2& x, double) {
+        return State(1.0, 0.2 + 0.1 * std::sin(6.283 * x.y()), 0.1 * std::cos(6.283 * x.x()), 1.0);
+      });
+      for (int k = 0; k < 5; ++k) ASSERT_FALSE(s.Step(0.02).failed);
+      result[threads - 1] = s.conservative();
+    }
+    EXPECT_EQ((result[0] - result[1]).cwiseAbs().maxCoeff(), 0.0)
+        << NameOf(InnerSolverNames(), inner);
   }
-  EXPECT_EQ((result[0] - result[1]).cwiseAbs().maxCoeff(), 0.0);
+}
+
+// Both inner solvers solve the same BDF2 step; Newton-Krylov gets there with fewer residual
+// evaluations when the physical step is long (acoustic CFL number about 11 here): each Newton
+// step costs at most 21 evaluations and 20 sweeps, an LU-SGS iteration one of each.
+TEST(FlowInnerSolver, NewtonKrylovSolvesTheSameStepInFewerIterations) {
+  MeshData data = testing::Rectangle(1.0, 1.0, 32, 32, true);
+  testing::Distort(data, 1.0 / 32, 0.2);
+  const Mesh mesh = Mesh::Build(data, {{"left", "right"}, {"bottom", "top"}});
+  auto initial = [](const Vec2& x, double) {
+    return State(1.0 + 0.05 * std::sin(6.283 * x.x()), 0.3 + 0.1 * std::sin(6.283 * x.y()),
+                 0.1 * std::cos(6.283 * x.x()), 1.0);
+  };
+  Eigen::Matrix4Xd result[2];
+  int iterations[2];
+  double drop[2];
+  for (InnerSolver inner : {InnerSolver::kLuSgs, InnerSolver::kNewtonKrylov}) {
+    FlowOptions o = testing::NonDimensional(1e-3);
+    o.time.inner_solver = inner;
+    o.time.inner_tolerance = 1e-8;
+    o.time.max_inner = inner == InnerSolver::kLuSgs ? 2000 : 40;
+    o.time.krylov_dimension = 20;
+    FlowSolver s(mesh, o, {});
+    s.Initialize(initial);
+    const StepReport r = s.Step(0.3);
+    const int k = inner == InnerSolver::kLuSgs ? 0 : 1;
+    result[k] = s.conservative();
+    iterations[k] = r.inner_iterations;
+    drop[k] = r.residual_drop;
+  }
+  const double difference = (result[0] - result[1]).cwiseAbs().maxCoeff();
+  std::printf(
+      "one long BDF step: LU-SGS %d iterations (drop %.2g), Newton-Krylov %d Newton "
+      "steps (drop %.2g); states differ by %.3g (tolerance 1e-6)\n",
+      iterations[0], drop[0], iterations[1], drop[1], difference);
+  EXPECT_LE(drop[0], 1e-8);
+  EXPECT_LE(drop[1], 1e-8);
+  EXPECT_LT(difference, 1e-6);
+  EXPECT_LT(iterations[1] * 21, iterations[0]);  // fewer residual evaluations, not only steps
 }
 
 }  // namespace

@@ -4,9 +4,11 @@
 // (`ctest --test-dir build -L long`).
 #include <gtest/gtest.h>
 
+#include <cmath>
 #include <cstdio>
 #include <filesystem>
 
+#include "panhead_fixture.h"
 #include "panto/flow/flow_case.h"
 
 namespace panto::flow {
@@ -43,6 +45,85 @@ TEST(FlowBenchmark, SchaeferTurekCylinder2D2) {
   check("cl_max", cl, kClMax);
   check("St", st, kStrouhal);
   std::filesystem::remove_all(dir);
+}
+
+}  // namespace
+}  // namespace panto::flow
+
+namespace panto::flow {
+namespace {
+
+// The plunging strips of tests/flow/test_flow_panhead.cc (Re 40, steady wake) on three levels,
+// the mesh size and the step halved together: the damping converges.
+TEST(FlowBenchmark, PanheadPlungeDampingConverges) {
+  const double sizes[3] = {0.008, 0.004, 0.002}, steps[3] = {2e-3, 1e-3, 5e-4};
+  double c[3], power[3];
+  for (int k = 0; k < 3; ++k) {
+    c[k] = testing::PlungeDamping(sizes[k], steps[k], &power[k]);
+    std::printf(
+        "plunge 5 mm at 20 Hz, 20 m/s, Re 40: body cells %.3f m, dt %.0e s: damping "
+        "%.4f N s/m, mean power %.4f W\n",
+        sizes[k], steps[k], c[k], power[k]);
+    EXPECT_GT(c[k], 0.0);
+  }
+  const double d1 = std::abs(c[1] - c[0]), d2 = std::abs(c[2] - c[1]);
+  const double order = std::log2(d1 / d2);
+  std::printf("damping differences %.4f then %.4f: observed order %.2f (must be > 0.5)\n", d1, d2,
+              order);
+  EXPECT_GT(order, 0.5);
+}
+
+}  // namespace
+}  // namespace panto::flow
+
+namespace panto::flow {
+namespace {
+
+// The fixed panhead in the open air (data/cases/flow_panhead_open_360.yaml), 0.4 s of flow with
+// statistics over the last 0.35 s (the mean lift of a 0.15 s window scatters by about 0.02 m^2
+// times q between runs): drag and mean lift over the dynamic pressure (m^2).
+struct PanheadMeans {
+  double drag_over_q, lift_over_q, strip_lift_std_n, bracket_lift_std_n;
+};
+PanheadMeans RunPanhead(const std::vector<std::string>& extra) {
+  std::vector<std::string> overrides = {"flow.output.fields_every_s=0", "flow.time.end_time_s=0.4",
+                                        "flow.output.statistics_start_s=0.05"};
+  overrides.insert(overrides.end(), extra.begin(), extra.end());
+  const FlowCase c =
+      LoadFlowCase(PANTO_SOURCE_DIR "/data/cases/flow_panhead_open_360.yaml", overrides);
+  const auto dir = std::filesystem::temp_directory_path() / "panto_panhead_open";
+  const FlowRunResult r = RunFlowCase(c, dir.string(), false);
+  EXPECT_TRUE(r.ok);
+  const auto& p = r.summary["panhead"];
+  const double u = r.summary["reference"]["velocity_mps"],
+               rho = r.summary["reference"]["density_kg_m3"];
+  const double q = 0.5 * rho * u * u;
+  std::filesystem::remove_all(dir);
+  return {p["drag_panhead_n"]["mean"].get<double>() / q,
+          p["lift_panhead_n"]["mean"].get<double>() / q,
+          p["lift_strip_support_n"]["std"].get<double>(), p["lift_bracket_n"]["std"].get<double>()};
+}
+
+// A bluff body's forces scale with the dynamic pressure: from 300 to 420 km/h (Reynolds number
+// and Mach number change by 40 %) drag/q and lift/q stay put.
+TEST(FlowBenchmark, PanheadForcesScaleWithTheDynamicPressure) {
+  const double speeds[3] = {83.333, 100.0, 116.667};
+  PanheadMeans m[3];
+  for (int k = 0; k < 3; ++k) {
+    m[k] = RunPanhead({"flow.freestream.velocity_mps=" + std::to_string(speeds[k])});
+    std::printf("panhead at %.0f km/h: drag/q %.4f m^2, lift/q %.4f m^2\n", speeds[k] * 3.6,
+                m[k].drag_over_q, m[k].lift_over_q);
+  }
+  for (int k : {0, 2}) {
+    const double drag_change = m[k].drag_over_q / m[1].drag_over_q - 1;
+    const double lift_change = (m[k].lift_over_q - m[1].lift_over_q) / m[1].drag_over_q;
+    std::printf(
+        "%.0f against 360 km/h: drag/q %+.1f %% (tolerance 5 %%), lift/q %+.1f %% of "
+        "drag/q (tolerance 10 %%)\n",
+        speeds[k] * 3.6, 100 * drag_change, 100 * lift_change);
+    EXPECT_LT(std::abs(drag_change), 0.05);
+    EXPECT_LT(std::abs(lift_change), 0.10);
+  }
 }
 
 }  // namespace

@@ -111,6 +111,25 @@ InflowSource MakeInflowSource(const Case& c) {
   return source;
 }
 
+InflowSource MakeFlowCaseInflow(const flow::FlowCase& c) {
+  if (c.options.inflow.source != flow::InflowSource::kTunnel) return {};
+  const std::string& path = c.options.inflow.tunnel_case;
+  const Case tunnel_case = LoadCase(path, {});
+  PANTO_CHECK(tunnel_case.options.run.inflow == InflowKind::kTunnel, c.source,
+              ": flow.inflow.tunnel_case ", path,
+              " has run.inflow = ", NameOf(InflowNames(), tunnel_case.options.run.inflow),
+              ", not tunnel");
+  PANTO_CHECK(c.options.inflow.time_offset_s + c.options.run.end_time_s <=
+                  tunnel_case.options.run.duration_s(),
+              c.source, ": flow.inflow.time_offset_s + flow.time.end_time_s = ",
+              FormatReal(c.options.inflow.time_offset_s + c.options.run.end_time_s),
+              " s runs past the end of the passage of ", path, " (",
+              FormatReal(tunnel_case.options.run.duration_s()), " s)");
+  InflowSource source = MakeInflowSource(tunnel_case);
+  source.info["case"] = path;
+  return source;
+}
+
 TunnelResult RunTunnel(const Case& c, const std::string& out_dir) {
   const CaseOptions& o = c.options;
   PANTO_CHECK(o.run.inflow == InflowKind::kTunnel, c.source,

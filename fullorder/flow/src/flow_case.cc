@@ -5,6 +5,7 @@
 #include <cmath>
 #include <cstdio>
 #include <filesystem>
+#include <memory>
 #include <numbers>
 #include <set>
 
@@ -12,6 +13,7 @@
 #include "panto/core/error.h"
 #include "panto/core/io.h"
 #include "panto/core/progress.h"
+#include "panto/core/spectrum.h"
 #include "panto/core/statistics.h"
 #include "panto/flow/flow_output.h"
 
@@ -25,11 +27,24 @@ const EnumNames<InflowProfile>& InflowProfileNames() {
   return names;
 }
 
+const EnumNames<InflowImposes>& InflowImposesNames() {
+  static const EnumNames<InflowImposes> names = {{InflowImposes::kTemperature, "temperature"},
+                                                 {InflowImposes::kDensity, "density"}};
+  return names;
+}
+
+const EnumNames<InflowSource>& InflowSourceNames() {
+  static const EnumNames<InflowSource> names = {{InflowSource::kFreestream, "freestream"},
+                                                {InflowSource::kTunnel, "tunnel"}};
+  return names;
+}
+
 void BindKeys(KeySchema& schema, FlowCaseOptions* o) {
   schema.Section("flow",
                  "A 2D flow case run alone by `panto flow`: mesh, gas, free stream, boundary "
                  "conditions, numerics, time stepping and outputs.");
   BindKeys(schema, &o->mesh, "flow.mesh.");
+  BindKeys(schema, &o->mesh.panhead.geometry);
   BindKeys(schema, &o->flow.gas, "flow.gas.");
   FreestreamOptions* f = &o->freestream;
   schema.Real("flow.freestream.velocity_mps", &f->velocity_mps, "m/s", Range::NonNegative(),
@@ -43,8 +58,9 @@ void BindKeys(KeySchema& schema, FlowCaseOptions* o) {
   BoundaryOptions* b = &o->boundary;
   schema.StringList("flow.boundary.farfield", &b->farfield,
                     "groups with the characteristic far-field condition (Riemann invariants)");
-  schema.StringList("flow.boundary.inflow", &b->inflow,
-                    "groups where velocity and temperature are imposed (subsonic inflow)");
+  schema.StringList(
+      "flow.boundary.inflow", &b->inflow,
+      "groups where the velocity is imposed with temperature or density (subsonic inflow)");
   schema.StringList("flow.boundary.outflow", &b->outflow,
                     "groups where the free-stream pressure is imposed (subsonic outflow)");
   schema.StringList("flow.boundary.wall", &b->wall, "no-slip walls");
@@ -55,12 +71,32 @@ void BindKeys(KeySchema& schema, FlowCaseOptions* o) {
   schema.Choice("flow.boundary.inflow_profile", &b->inflow_profile, InflowProfileNames(),
                 "inflow velocity across the inflow groups: uniform, or parabolic with the "
                 "free-stream speed as its mean");
+  schema.Choice("flow.boundary.inflow_imposes", &b->inflow_imposes, InflowImposesNames(),
+                "what inflows impose besides the velocity: the free-stream temperature, or its "
+                "density (and so the mass flux, as an incompressible benchmark does)");
   schema.Real("flow.boundary.wall_temperature_k", &b->wall_temperature_k, "K", Range::NonNegative(),
               "0: adiabatic walls; > 0: isothermal walls at this value");
   schema.Real("flow.boundary.relaxation_per_s", &b->relaxation_per_s, "1/s", Range::NonNegative(),
               "inflow and outflow: 0 imposes velocity or pressure exactly (acoustic waves "
               "reflect); K > 0 lets them leave and relaxes to the imposed value at rate K "
               "(about 0.25 c / L)");
+  InflowOptions* in = &o->inflow;
+  schema.Choice("flow.inflow.source", &in->source, InflowSourceNames(),
+                "outside state of inflow, outflow and far field: the free stream, or the 1D "
+                "train-tunnel flow of flow.inflow.tunnel_case");
+  schema.Path("flow.inflow.tunnel_case", &in->tunnel_case,
+              "a panto run case with run.inflow: tunnel (source: tunnel)");
+  schema.Real("flow.inflow.time_offset_s", &in->time_offset_s, "s", Range::NonNegative(),
+              "time of the passage at which the flow starts (source: tunnel)");
+  MotionOptions* mo = &o->motion;
+  schema.String("flow.motion.plunge_body", &mo->plunge_body,
+                "panhead body in harmonic plunge: none, strip_support, bracket or roof");
+  schema.Real("flow.motion.amplitude_m", &mo->amplitude_m, "m", Range::NonNegative(),
+              "plunge amplitude A of z = A sin(2 pi f t)");
+  schema.Real("flow.motion.frequency_hz", &mo->frequency_hz, "Hz", Range::NonNegative(),
+              "plunge frequency f");
+  schema.Real("flow.motion.rigid_radius_m", &mo->rigid_radius_m, "m", Range::NonNegative(),
+              "distance round each moving body within which the mesh moves with it rigidly");
   NumericsOptions* n = &o->flow.numerics;
   schema.Bool("flow.numerics.second_order", &n->second_order,
               "linear reconstruction (false: first order)");
@@ -85,6 +121,13 @@ void BindKeys(KeySchema& schema, FlowCaseOptions* o) {
               "drop of the unsteady residual that ends a step's inner iterations");
   schema.Bool("flow.time.extrapolate_guess", &t->extrapolate_guess,
               "start inner iterations from a linear extrapolation in time");
+  schema.Choice("flow.time.inner_solver", &t->inner_solver, InnerSolverNames(),
+                "dual time's inner solver: lu_sgs (one sweep per iteration) or newton_krylov "
+                "(Newton steps solved by GMRES preconditioned with LU-SGS)");
+  schema.Integer("flow.time.krylov_dimension", &t->krylov_dimension, Range::AtLeast(1),
+                 "newton_krylov: GMRES vectors (residual evaluations) per Newton step");
+  schema.Real("flow.time.krylov_tolerance", &t->krylov_tolerance, "", Range{0, 1, true, true},
+              "newton_krylov: drop of the linear residual that ends a Newton step's GMRES");
   schema.Real("flow.time.cfl", &t->cfl, "", Range::Positive(),
               "acoustic CFL number of the explicit scheme");
   schema.Integer("flow.time.threads", &t->threads, Range::AtLeast(0),
@@ -139,6 +182,18 @@ bool FlowCaseOptions::IsValid(std::string* error) const {
   if (boundary.periodic.size() % 2 != 0)
     return fail("flow.boundary.periodic has " + std::to_string(boundary.periodic.size()) +
                 " groups: give them in pairs");
+  if (inflow.source == InflowSource::kTunnel && inflow.tunnel_case.empty())
+    return fail("flow.inflow.tunnel_case is empty: source 'tunnel' needs a panto run case");
+  if (motion.plunge_body != "none") {
+    if (FindPanheadBody(motion.plunge_body) < 0)
+      return fail("flow.motion.plunge_body = '" + motion.plunge_body +
+                  "': must be none, strip_support, bracket or roof");
+    if (!(motion.amplitude_m > 0 && motion.frequency_hz > 0))
+      return fail("flow.motion: a plunging " + motion.plunge_body +
+                  " needs amplitude_m > 0 and frequency_hz > 0");
+    if (flow.time.scheme != TimeScheme::kDualTimeBdf2)
+      return fail("flow.motion: a moving mesh needs flow.time.scheme bdf2_dual_time");
+  }
   std::set<std::string> seen;
   for (const auto* list : {&boundary.farfield, &boundary.inflow, &boundary.outflow, &boundary.wall,
                            &boundary.slip, &boundary.symmetry, &boundary.periodic})
@@ -150,7 +205,12 @@ bool FlowCaseOptions::IsValid(std::string* error) const {
 
 bool IsFlowCaseFile(const std::string& path) {
   const YAML::Node root = ParseYaml(ReadTextFile(path), path);
-  return root.IsMap() && root.size() == 1 && root["flow"];
+  if (!root.IsMap() || !root["flow"]) return false;
+  for (const auto& item : root) {
+    const std::string section = item.first.as<std::string>();
+    if (section != "flow" && section != "panhead") return false;
+  }
+  return true;
 }
 
 FlowCase LoadFlowCase(const std::string& path, const std::vector<std::string>& overrides) {
@@ -170,7 +230,8 @@ std::string FlowCaseReferenceMarkdown() {
   return schema.Markdown();
 }
 
-std::vector<BoundaryCondition> MakeBoundaryConditions(const FlowCaseOptions& o, const Mesh& mesh) {
+std::vector<BoundaryCondition> MakeBoundaryConditions(const FlowCaseOptions& o, const Mesh& mesh,
+                                                      const TunnelFlow* tunnel) {
   const GasOptions& gas = o.flow.gas;
   const FreestreamOptions& fs = o.freestream;
   const double angle = fs.angle_deg * std::numbers::pi / 180;
@@ -178,6 +239,15 @@ std::vector<BoundaryCondition> MakeBoundaryConditions(const FlowCaseOptions& o, 
   const State w_inf(rho, fs.velocity_mps * std::cos(angle), fs.velocity_mps * std::sin(angle),
                     fs.pressure_pa);
   StateFunction uniform = [w_inf](const Vec2&, double) { return w_inf; };
+  if (tunnel) {
+    // The air met by the pantograph: relative speed along the free stream's direction.
+    const double offset = o.inflow.time_offset_s;
+    const Vec2 dir(std::cos(angle), std::sin(angle));
+    uniform = [tunnel, offset, dir](const Vec2&, double t) {
+      const InflowState s = tunnel->InflowAt(offset + t);
+      return State(s.rho_kgm3, s.u_rel_mps * dir.x(), s.u_rel_mps * dir.y(), s.p_pa);
+    };
+  }
   std::vector<BoundaryCondition> bcs;
   auto add = [&](const std::vector<std::string>& groups, BoundaryKind kind) {
     for (const std::string& g : groups) {
@@ -191,6 +261,7 @@ std::vector<BoundaryCondition> MakeBoundaryConditions(const FlowCaseOptions& o, 
       if (kind == BoundaryKind::kWall) bc.wall_temperature_k = o.boundary.wall_temperature_k;
       if (kind == BoundaryKind::kInflow || kind == BoundaryKind::kOutflow)
         bc.relaxation_per_s = o.boundary.relaxation_per_s;
+      bc.inflow_imposes_density = o.boundary.inflow_imposes == InflowImposes::kDensity;
       if (kind == BoundaryKind::kInflow && o.boundary.inflow_profile == InflowProfile::kParabolic) {
         // u(s) = 6 U s (1 - s), s across the group's extent normal to the stream: mean U.
         const BoundaryGroup& grp = mesh.groups()[mesh.FindGroup(g)];
@@ -201,9 +272,9 @@ std::vector<BoundaryCondition> MakeBoundaryConditions(const FlowCaseOptions& o, 
             lo = std::min(lo, mesh.nodes()[node].dot(across));
             hi = std::max(hi, mesh.nodes()[node].dot(across));
           }
-        bc.state = [w_inf, across, lo, hi](const Vec2& x, double) {
+        bc.state = [uniform, across, lo, hi](const Vec2& x, double t) {
           const double s = (x.dot(across) - lo) / (hi - lo);
-          State w = w_inf;
+          State w = uniform(x, t);
           w[1] *= 6 * s * (1 - s);
           w[2] *= 6 * s * (1 - s);
           return w;
@@ -252,11 +323,30 @@ nlohmann::json SignalStatistics(const std::vector<double>& x) {
           {"amplitude", 0.5 * (s.max - s.min)}};
 }
 
+// The frequency of the highest peak of a signal's spectrum (Welch, two segments with half
+// overlap), 0 for a record too short or flat.
+double DominantFrequency(const std::vector<double>& t, const std::vector<double>& x) {
+  if (x.size() < 16 || t.back() <= t.front()) return 0;
+  const double dt = (t.back() - t.front()) / static_cast<double>(t.size() - 1);
+  WelchOptions w;
+  w.segment_s = 0.67 * (t.back() - t.front());
+  const Spectrum s = WelchPsd(x, dt, w);
+  size_t best = 0;
+  for (size_t k = 1; k < s.density.size(); ++k)
+    if (s.density[k] > s.density[best] || best == 0) best = k;
+  return best > 0 && s.density[best] > 0 ? s.frequency_hz[best] : 0.0;
+}
+
 }  // namespace
 
-FlowRunResult RunFlowCase(const FlowCase& c, const std::string& out_dir, bool progress) {
+FlowRunResult RunFlowCase(const FlowCase& c, const std::string& out_dir, bool progress,
+                          const TunnelFlow* tunnel) {
   const FlowCaseOptions& o = c.options;
   const auto wall_start = std::chrono::steady_clock::now();
+  const bool tunnel_fed = o.inflow.source == InflowSource::kTunnel;
+  PANTO_CHECK(!tunnel_fed || tunnel,
+              c.source + ": flow.inflow.source is tunnel, but no tunnel flow was built for it");
+  if (!tunnel_fed) tunnel = nullptr;
 
   // Everything that can be refused is checked before the run directory is touched.
   std::vector<PeriodicPair> periodic;
@@ -266,7 +356,33 @@ FlowRunResult RunFlowCase(const FlowCase& c, const std::string& out_dir, bool pr
   const Mesh mesh = Mesh::Build(mesh_data, periodic);
   FlowOptions fo = o.flow;
   fo.reference = o.Reference();
-  FlowSolver solver(mesh, fo, MakeBoundaryConditions(o, mesh));
+  std::vector<BoundaryCondition> bcs = MakeBoundaryConditions(o, mesh, tunnel);
+
+  // The panhead: forces in newtons, and a body in prescribed plunge on a moving mesh.
+  const bool panhead = HasPanheadGroups(mesh);
+  const PanheadGeometry& geometry = o.mesh.panhead.geometry;
+  const int plunge = FindPanheadBody(o.motion.plunge_body);
+  const double amplitude = o.motion.amplitude_m;
+  const double omega = 2 * std::numbers::pi * o.motion.frequency_hz;
+  std::unique_ptr<MeshMotion> motion;
+  std::vector<double> dz(kNumPanheadBodies, 0.0);
+  if (plunge >= 0) {
+    PANTO_CHECK(panhead, "flow.motion.plunge_body: the mesh (" + mesh.source() +
+                             ") has no panhead groups (strip_front, strip_rear, bracket, roof)");
+    motion = std::make_unique<MeshMotion>(mesh, PanheadMovingBodies(o.motion.rigid_radius_m));
+    for (double sign : {1.0, -1.0}) {  // both extremes, before anything is written
+      dz[plunge] = sign * amplitude;
+      motion->NodesAt(dz);
+    }
+    dz[plunge] = 0;
+    for (BoundaryCondition& bc : bcs)
+      for (const std::string& g : PanheadBodyGroups(plunge))
+        if (bc.group == g)
+          bc.wall_velocity = [amplitude, omega](double t) {
+            return Vec2(0.0, amplitude * omega * std::cos(omega * t));
+          };
+  }
+  FlowSolver solver(mesh, fo, std::move(bcs));
 
   std::vector<std::string> groups = o.run.force_groups;
   if (groups.empty())
@@ -290,8 +406,12 @@ FlowRunResult RunFlowCase(const FlowCase& c, const std::string& out_dir, bool pr
   const Vec2 drag_dir(std::cos(angle), std::sin(angle)),
       lift_dir(-std::sin(angle), std::cos(angle));
   const double q_ref = 0.5 * ref.density_kg_m3 * ref.velocity_mps * ref.velocity_mps * ref.length_m;
-  const State w_inf(ref.density_kg_m3, o.freestream.velocity_mps * drag_dir.x(),
-                    o.freestream.velocity_mps * drag_dir.y(), o.freestream.pressure_pa);
+  State w_inf(ref.density_kg_m3, o.freestream.velocity_mps * drag_dir.x(),
+              o.freestream.velocity_mps * drag_dir.y(), o.freestream.pressure_pa);
+  if (tunnel) {
+    const InflowState s = tunnel->InflowAt(o.inflow.time_offset_s);
+    w_inf = State(s.rho_kgm3, s.u_rel_mps * drag_dir.x(), s.u_rel_mps * drag_dir.y(), s.p_pa);
+  }
   solver.Initialize([w_inf](const Vec2&, double) { return w_inf; });
 
   OpenRunDirectory(out_dir);
@@ -299,7 +419,10 @@ FlowRunResult RunFlowCase(const FlowCase& c, const std::string& out_dir, bool pr
 
   std::vector<double> time;
   std::vector<std::vector<double>> force_cols(groups.size() * 6), probe_cols(probes.size() * 3);
-  std::vector<double> step_t, step_inner, step_drop, step_converged;
+  // Panhead: drag and lift (N) of strip_support, bracket, panhead; plunge; inflow.
+  std::vector<std::vector<double>> panhead_cols(panhead ? 6 : 0), plunge_cols(plunge >= 0 ? 2 : 0);
+  std::vector<std::vector<double>> inflow_cols(tunnel ? 3 : 0);
+  std::vector<double> step_t, step_inner, step_krylov, step_drop, step_converged;
   std::vector<std::pair<double, std::string>> snapshots;
   auto snapshot = [&] {
     char name[64];
@@ -320,7 +443,30 @@ FlowRunResult RunFlowCase(const FlowCase& c, const std::string& out_dir, bool pr
                                 total.dot(lift_dir) / q_ref};
       for (int k = 0; k < 6; ++k) force_cols[6 * g + k].push_back(values[k]);
     }
+    if (panhead) {
+      const PanheadForces f = PanheadForcesOf(solver, geometry);
+      const Vec2 parts[3] = {f.strip_support, f.bracket, f.panhead()};
+      for (int k = 0; k < 3; ++k) {
+        panhead_cols[2 * k].push_back(parts[k].dot(drag_dir));
+        panhead_cols[2 * k + 1].push_back(parts[k].y());
+      }
+    }
+    if (plunge >= 0) {
+      plunge_cols[0].push_back(amplitude * std::sin(omega * solver.time()));
+      plunge_cols[1].push_back(amplitude * omega * std::cos(omega * solver.time()));
+    }
+    if (tunnel) {
+      const InflowState s = tunnel->InflowAt(o.inflow.time_offset_s + solver.time());
+      inflow_cols[0].push_back(s.u_rel_mps);
+      inflow_cols[1].push_back(s.p_pa);
+      inflow_cols[2].push_back(s.rho_kgm3);
+    }
     for (size_t p = 0; p < probes.size(); ++p) {
+      if (motion) probe_cells[p] = solver.mesh().FindCell(probes[p]);  // the mesh moves
+      if (probe_cells[p] < 0) {
+        for (int k = 0; k < 3; ++k) probe_cols[3 * p + k].push_back(std::nan(""));
+        continue;
+      }
       const State w = solver.PrimitiveAt(probe_cells[p], probes[p]);
       probe_cols[3 * p].push_back(w[3]);
       probe_cols[3 * p + 1].push_back(w[1]);
@@ -345,13 +491,20 @@ FlowRunResult RunFlowCase(const FlowCase& c, const std::string& out_dir, bool pr
     if (solver.time() + 1.5 * dt > end && solver.time() + dt < end)
       dt = 0.5 * (end - solver.time());
     dt = std::min(dt, end - solver.time());
-    const StepReport r = solver.Step(dt);
+    StepReport r;
+    if (motion) {
+      dz[plunge] = amplitude * std::sin(omega * (solver.time() + dt));
+      r = solver.Step(dt, motion->NodesAt(dz));
+    } else {
+      r = solver.Step(dt);
+    }
     if (r.failed) {
       failure = r.message;
       break;
     }
     step_t.push_back(r.time_s);
     step_inner.push_back(r.inner_iterations);
+    step_krylov.push_back(r.krylov_iterations);
     step_drop.push_back(r.residual_drop);
     step_converged.push_back(r.converged ? 1 : 0);
     unconverged += r.converged ? 0 : 1;
@@ -383,6 +536,20 @@ FlowRunResult RunFlowCase(const FlowCase& c, const std::string& out_dir, bool pr
                             "_cl"};
     for (int k = 0; k < 6; ++k) forces.Add(n + names[k], force_cols[6 * g + k]);
   }
+  const char* part_names[3] = {"strip_support", "bracket", "panhead"};
+  for (int k = 0; k < (panhead ? 3 : 0); ++k) {
+    forces.Add(std::string("drag_") + part_names[k] + "_n", panhead_cols[2 * k]);
+    forces.Add(std::string("lift_") + part_names[k] + "_n", panhead_cols[2 * k + 1]);
+  }
+  if (plunge >= 0) {
+    forces.Add("plunge_z_m", plunge_cols[0]);
+    forces.Add("plunge_w_mps", plunge_cols[1]);
+  }
+  if (tunnel) {
+    forces.Add("inflow_u_rel_mps", inflow_cols[0]);
+    forces.Add("inflow_p_pa", inflow_cols[1]);
+    forces.Add("inflow_rho_kgm3", inflow_cols[2]);
+  }
   WriteCsvAtomic((fs::path(out_dir) / "forces.csv").string(), forces);
   if (!probes.empty()) {
     Table probe_table;
@@ -398,6 +565,7 @@ FlowRunResult RunFlowCase(const FlowCase& c, const std::string& out_dir, bool pr
   Table steps;
   steps.Add("time_s", step_t);
   steps.Add("inner_iterations", step_inner);
+  steps.Add("krylov_iterations", step_krylov);
   steps.Add("residual_drop", step_drop);
   steps.Add("converged", step_converged);
   WriteCsvAtomic((fs::path(out_dir) / "steps.csv").string(), steps);
@@ -429,6 +597,11 @@ FlowRunResult RunFlowCase(const FlowCase& c, const std::string& out_dir, bool pr
   j["inner_iterations_mean"] =
       step_t.empty() ? 0.0 : static_cast<double>(total_inner) / static_cast<double>(step_t.size());
   j["inner_iterations_max"] = max_inner;
+  j["inner_solver"] = NameOf(InnerSolverNames(), fo.time.inner_solver);
+  double krylov_total = 0;
+  for (double k : step_krylov) krylov_total += k;
+  j["krylov_iterations_mean"] =
+      step_t.empty() ? 0.0 : krylov_total / static_cast<double>(step_t.size());
   j["steps_not_converged"] = unconverged;
   j["threads"] = solver.threads();
   j["statistics_start_s"] = o.run.statistics_start_s;
@@ -447,6 +620,38 @@ FlowRunResult RunFlowCase(const FlowCase& c, const std::string& out_dir, bool pr
                               {"lift_frequency_hz", f},
                               {"strouhal", f * ref.length_m / ref.velocity_mps}};
   }
+  auto window = [&](const std::vector<double>& x) {
+    return std::vector<double>(x.begin() + static_cast<long>(first), x.end());
+  };
+  if (panhead) {
+    nlohmann::json& p = j["panhead"];
+    p["strip_span_m"] = geometry.strip_span_m;
+    p["bracket_span_m"] = geometry.bracket_span_m;
+    for (int k = 0; k < 3; ++k) {
+      const std::vector<double> lift = window(panhead_cols[2 * k + 1]);
+      p[std::string("lift_") + part_names[k] + "_n"] = SignalStatistics(lift);
+      p[std::string("drag_") + part_names[k] + "_n"] =
+          SignalStatistics(window(panhead_cols[2 * k]));
+      p[std::string("lift_") + part_names[k] + "_frequency_hz"] = DominantFrequency(window_t, lift);
+    }
+    if (plunge >= 0) {
+      // Aerodynamic damping of the plunge: c = -mean(F w) / mean(w^2), > 0 when the air takes
+      // energy out of the motion.
+      // (The roof's force is not a panhead force: its plunge reports the motion only.)
+      p["plunge"] = {{"body", o.motion.plunge_body},
+                     {"amplitude_m", amplitude},
+                     {"frequency_hz", o.motion.frequency_hz}};
+      if (plunge == kStripSupportBody || plunge == kBracketBody) {
+        const std::vector<double> lift = window(panhead_cols[2 * plunge + 1]);
+        const std::vector<double> w = window(plunge_cols[1]);
+        double fw = 0, ww = 0;
+        for (size_t k = 0; k < w.size(); ++k) fw += lift[k] * w[k], ww += w[k] * w[k];
+        p["plunge"]["mean_power_w"] = fw / static_cast<double>(w.size());
+        p["plunge"]["aero_damping_n_s_per_m"] = ww > 0 ? -fw / ww : 0.0;
+      }
+    }
+  }
+  if (tunnel) j["inflow"] = {{"source", "tunnel"}, {"time_offset_s", o.inflow.time_offset_s}};
   j["wall_time_s"] =
       std::chrono::duration<double>(std::chrono::steady_clock::now() - wall_start).count();
   WriteTextFileAtomic((fs::path(out_dir) / "case.yaml").string(), c.text);

@@ -27,6 +27,12 @@ const EnumNames<TimeScheme>& TimeSchemeNames() {
   return names;
 }
 
+const EnumNames<InnerSolver>& InnerSolverNames() {
+  static const EnumNames<InnerSolver> names = {{InnerSolver::kLuSgs, "lu_sgs"},
+                                               {InnerSolver::kNewtonKrylov, "newton_krylov"}};
+  return names;
+}
+
 const EnumNames<BoundaryKind>& BoundaryKindNames() {
   static const EnumNames<BoundaryKind> names = {
       {BoundaryKind::kFarfield, "farfield"}, {BoundaryKind::kInflow, "inflow"},
@@ -55,6 +61,12 @@ bool FlowOptions::IsValid(std::string* error) const {
     return fail("flow.time.inner_tolerance = " + FormatReal(time.inner_tolerance) +
                 ": must be in (0, 1)");
   if (!(time.cfl > 0)) return fail("flow.time.cfl = " + FormatReal(time.cfl) + ": must be > 0");
+  if (time.krylov_dimension < 1)
+    return fail("flow.time.krylov_dimension = " + std::to_string(time.krylov_dimension) +
+                ": must be >= 1");
+  if (!(time.krylov_tolerance > 0 && time.krylov_tolerance < 1))
+    return fail("flow.time.krylov_tolerance = " + FormatReal(time.krylov_tolerance) +
+                ": must be in (0, 1)");
   if (time.threads < 0)
     return fail("flow.time.threads = " + std::to_string(time.threads) + ": must be >= 0");
   return true;
@@ -66,6 +78,25 @@ using Mat24 = Eigen::Matrix<double, 2, 4>;
 
 std::string PointText(const Vec2& p) {
   return "(" + FormatReal(p.x()) + ", " + FormatReal(p.y()) + ") m";
+}
+
+// Sum of term(c) over the cells, taken in blocks of 256 cells: the blocks in parallel, their
+// partial sums (in `partial`, at least one per block) added in block order. The result does
+// not depend on the thread count, and no thread waits for a serial sum over every cell.
+template <class F>
+double BlockSum(int cells, int threads, std::vector<double>& partial, F&& term) {
+  constexpr int kBlock = 256;
+  const int blocks = (cells + kBlock - 1) / kBlock;
+#pragma omp parallel for num_threads(threads) schedule(static)
+  for (int b = 0; b < blocks; ++b) {
+    double sum = 0;
+    const int end = std::min(cells, (b + 1) * kBlock);
+    for (int c = b * kBlock; c < end; ++c) sum += term(c);
+    partial[b] = sum;
+  }
+  double sum = 0;
+  for (int b = 0; b < blocks; ++b) sum += partial[b];
+  return sum;
 }
 
 // Physical flux through a face of unit normal n, per unit length, from a primitive state.
@@ -88,7 +119,10 @@ inline State EulerFluxConservative(const State& u, const Vec2& n, double gamma) 
 // `low_mach`, Rieper's correction: the normal velocity jump in the acoustic waves is scaled by
 // z = min(1, max Mach). Without it the pressure dissipation grows like 1/M and the solution at
 // M = 0.05 is wrong on any practical mesh.
-inline State RoeFlux(const State& wl, const State& wr, const Vec2& n, double gamma, bool low_mach) {
+// On a moving face of normal speed vn the flux is that of the relative motion: the waves travel at
+// un - vn and the face sweeps vn U out of the left cell (the ALE form).
+inline State RoeFlux(const State& wl, const State& wr, const Vec2& n, double gamma, bool low_mach,
+                     double vn = 0.0) {
   const double sl = std::sqrt(wl[0]), sr = std::sqrt(wr[0]);
   const double inv = 1.0 / (sl + sr);
   const double u = (sl * wl[1] + sr * wr[1]) * inv, v = (sl * wl[2] + sr * wr[2]) * inv;
@@ -117,7 +151,7 @@ inline State RoeFlux(const State& wl, const State& wr, const Vec2& n, double gam
     lambda = std::abs(lambda);
     return lambda < delta ? 0.5 * (lambda * lambda + delta * delta) / delta : lambda;
   };
-  const double l1 = fix(un - c), l2 = std::abs(un), l3 = fix(un + c);
+  const double l1 = fix(un - vn - c), l2 = std::abs(un - vn), l3 = fix(un - vn + c);
 
   State d;
   d[0] = l1 * a1 + l2 * a2 + l3 * a3;
@@ -125,7 +159,9 @@ inline State RoeFlux(const State& wl, const State& wr, const Vec2& n, double gam
   d[2] = l1 * a1 * (v - c * n.y()) + l2 * (a2 * v + rho * duty) + l3 * a3 * (v + c * n.y());
   d[3] = l1 * a1 * (h - c * un) + l2 * (a2 * 0.5 * q2 + rho * (u * dutx + v * duty)) +
          l3 * a3 * (h + c * un);
-  return 0.5 * (EulerFlux(wl, n, gamma) + EulerFlux(wr, n, gamma) - d);
+  State central = EulerFlux(wl, n, gamma) + EulerFlux(wr, n, gamma);
+  if (vn != 0.0) central -= vn * (ToConservative(wl, gamma) + ToConservative(wr, gamma));
+  return 0.5 * (central - d);
 }
 
 // Viscous flux (eqs. 5-7) per unit length from face gradients of u, v, T and face values.
@@ -192,11 +228,17 @@ FlowSolver::FlowSolver(const Mesh& mesh, const FlowOptions& options,
 #endif
 
   const int nc = mesh.num_cells(), nf = mesh.num_faces(), nb = nf - mesh.num_interior_faces();
-  for (Eigen::Matrix4Xd* m : {&u_, &u_n_, &u_nm1_, &u_stage_, &w_, &residual_, &du_, &limiter_})
+  for (Eigen::Matrix4Xd* m : {&u_, &u_n_, &u_nm1_, &u_stage_, &w_, &residual_, &du_, &limiter_,
+                              &stage_rhs_, &u_base_, &residual_base_, &base_flux_x_, &base_flux_y_})
     m->setZero(4, nc);
   flux_.setZero(4, nf);
   boundary_w_.setZero(4, nb);
   incoming_.assign(nb, 0.0);
+  grid_flux_.assign(nf, 0.0);
+  swept_previous_.assign(nf, 0.0);
+  swept_.assign(nf, 0.0);
+  area_n_.assign(nc, 0.0);
+  area_nm1_.assign(nc, 0.0);
   gradient_.assign(nc, Mat24::Zero());
   spectral_.assign(nf, 0.0);
   spectral_sum_.assign(nc, 0.0);
@@ -206,23 +248,7 @@ FlowSolver::FlowSolver(const Mesh& mesh, const FlowOptions& options,
   norm_terms_.assign(nc, 0.0);
   limiter_.setOnes();
 
-  // Least-squares gradient matrices, inverse-distance-squared weights (robust on the stretched
-  // cells of boundary layers); boundary faces take part with their face-centre values.
-  lsq_inverse_.resize(nc);
-  for (int c = 0; c < nc; ++c) {
-    Eigen::Matrix2d a = Eigen::Matrix2d::Zero();
-    for (int k = 0; k < mesh.cell_face_count(c); ++k) {
-      const Face& f = mesh.face(mesh.cell_faces_begin(c)[k]);
-      const Vec2 d = f.boundary()  ? f.from_left
-                     : f.left == c ? Vec2(f.from_left - f.from_right)
-                                   : Vec2(f.from_right - f.from_left);
-      a += d * d.transpose() / d.squaredNorm();
-    }
-    PANTO_CHECK(std::abs(a.determinant()) > 1e-12,
-                mesh.source() + ": the cell at " + PointText(mesh.cell_centroid(c)) +
-                    " has too few neighbours in independent directions for a gradient");
-    lsq_inverse_[c] = a.inverse();
-  }
+  ComputeLsqMatrices();
 
   // Greedy colouring: no two cells sharing a face have the same colour, so each colour's cells
   // can be swept in parallel with the result of a sequential sweep in colour order.
@@ -257,6 +283,27 @@ FlowSolver::FlowSolver(const Mesh& mesh, const FlowOptions& options,
                           .cwiseAbs2();
 }
 
+void FlowSolver::ComputeLsqMatrices() {
+  // Least-squares gradient matrices, inverse-distance-squared weights (robust on the stretched
+  // cells of boundary layers); boundary faces take part with their face-centre values.
+  const int nc = mesh_.num_cells();
+  lsq_inverse_.resize(nc);
+  for (int c = 0; c < nc; ++c) {
+    Eigen::Matrix2d a = Eigen::Matrix2d::Zero();
+    for (int k = 0; k < mesh_.cell_face_count(c); ++k) {
+      const Face& f = mesh_.face(mesh_.cell_faces_begin(c)[k]);
+      const Vec2 d = f.boundary()  ? f.from_left
+                     : f.left == c ? Vec2(f.from_left - f.from_right)
+                                   : Vec2(f.from_right - f.from_left);
+      a += d * d.transpose() / d.squaredNorm();
+    }
+    PANTO_CHECK(std::abs(a.determinant()) > 1e-12,
+                mesh_.source() + ": the cell at " + PointText(mesh_.cell_centroid(c)) +
+                    " has too few neighbours in independent directions for a gradient");
+    lsq_inverse_[c] = a.inverse();
+  }
+}
+
 void FlowSolver::Initialize(const StateFunction& primitive, double t0_s) {
   const double gamma = options_.gas.gamma;
   for (int c = 0; c < mesh_.num_cells(); ++c) {
@@ -268,6 +315,9 @@ void FlowSolver::Initialize(const StateFunction& primitive, double t0_s) {
   time_s_ = t0_s;
   steps_taken_ = 0;
   dt_previous_ = 0;
+  for (int c = 0; c < mesh_.num_cells(); ++c) area_n_[c] = area_nm1_[c] = mesh_.cell_area(c);
+  std::fill(grid_flux_.begin(), grid_flux_.end(), 0.0);
+  std::fill(swept_previous_.begin(), swept_previous_.end(), 0.0);
   ComputePrimitives(u_);
   ResetIncomingCharacteristics();
   Evaluate(u_, time_s_, residual_);
@@ -330,15 +380,18 @@ void FlowSolver::ComputeBoundaryStates(double t) {
           double unb = we[1] * n.x() + we[2] * n.y();
           const double outgoing = wi[3] + wi[0] * ci * uni;
           double p = outgoing - wi[0] * ci * unb;
+          auto density = [&](double pb) {
+            return bc.inflow_imposes_density ? we[0] : pb / (rgas * temperature);
+          };
           if (bc.relaxation_per_s > 0) {
             const double incoming = incoming_[f - first];
             p = 0.5 * (outgoing + incoming);
             const double target = unb;
             unb = (outgoing - incoming) / (2 * wi[0] * ci);
-            wb = State(p / (rgas * temperature), we[1] + (unb - target) * n.x(),
-                       we[2] + (unb - target) * n.y(), p);
+            wb = State(density(p), we[1] + (unb - target) * n.x(), we[2] + (unb - target) * n.y(),
+                       p);
           } else {
-            wb = State(p / (rgas * temperature), we[1], we[2], p);
+            wb = State(density(p), we[1], we[2], p);
           }
           break;
         }
@@ -361,10 +414,13 @@ void FlowSolver::ComputeBoundaryStates(double t) {
           break;
         }
         case BoundaryKind::kSlip:
-        case BoundaryKind::kSymmetry:
-          wb[1] -= uni * n.x();
-          wb[2] -= uni * n.y();
+        case BoundaryKind::kSymmetry: {
+          // The normal velocity is the face's own (zero on a fixed mesh).
+          const double vn = grid_flux_[f] / face.length;
+          wb[1] += (vn - uni) * n.x();
+          wb[2] += (vn - uni) * n.y();
           break;
+        }
       }
       boundary_w_.col(f - first) = wb;
     }
@@ -463,7 +519,7 @@ void FlowSolver::ComputeLimiters() {
       hi = hi.cwiseMax(other);
     }
     const State d_max = hi - wc, d_min = lo - wc;
-    const double h3 = std::pow(mesh_.cell_area(c), 1.5);
+    const double h3 = mesh_.cell_area(c) * std::sqrt(mesh_.cell_area(c));
     State phi = State::Ones();
     for (int k = 0; k < count; ++k) {
       const Face& f = mesh_.face(faces[k]);
@@ -509,7 +565,7 @@ void FlowSolver::ComputeFluxes() {
     const Face& f = mesh_.face(fi);
     const State wl = reconstruct(f.left, f.from_left);
     const State wr = reconstruct(f.right, f.from_right);
-    State flux = RoeFlux(wl, wr, f.normal, gamma, low_mach);
+    State flux = RoeFlux(wl, wr, f.normal, gamma, low_mach, grid_flux_[fi] / f.length);
     if (viscous) {
       const State a = w_.col(f.left), b = w_.col(f.right);
       const Mat24& ga = gradient_[f.left];
@@ -544,11 +600,13 @@ void FlowSolver::ComputeFluxes() {
                          kind == BoundaryKind::kSymmetry;
     if (is_wall) {
       // No mass crosses a wall; the pressure is the interior's, reconstructed to the face.
+      // The wall moves with the mesh, so the work p (w.n) is that of the face's swept area.
       p_face = reconstruct(f.left, f.from_left)[3];
-      const double wn = wb[1] * f.normal.x() + wb[2] * f.normal.y();
+      const double wn = grid_flux_[fi] / f.length;
       flux = State(0.0, p_face * f.normal.x(), p_face * f.normal.y(), p_face * wn);
     } else {
       flux = EulerFlux(wb, f.normal, gamma);
+      if (grid_flux_[fi] != 0.0) flux -= grid_flux_[fi] / f.length * ToConservative(wb, gamma);
       p_face = wb[3];
     }
     Vec2 viscous_force = Vec2::Zero();
@@ -599,9 +657,9 @@ void FlowSolver::ComputeSpectralRadii() {
   const double gamma = gas.gamma, rgas = gas.gas_constant_j_per_kg_k;
   const double visc_factor = std::max(4.0 / 3.0, gamma / gas.prandtl);
   const int ni = mesh_.num_interior_faces(), nf = mesh_.num_faces(), nc = mesh_.num_cells();
-  auto radius = [&](const State& w, const Vec2& n, double normal_distance) {
+  auto radius = [&](const State& w, const Vec2& n, double vn, double normal_distance) {
     const double c = std::sqrt(gamma * w[3] / w[0]);
-    double r = std::abs(w[1] * n.x() + w[2] * n.y()) + c;
+    double r = std::abs(w[1] * n.x() + w[2] * n.y() - vn) + c;
     if (gas.viscous()) {
       const double nu = visc_factor * gas.Viscosity(w[3] / (w[0] * rgas)) / w[0];
       r += 2 * nu / normal_distance;
@@ -613,16 +671,22 @@ void FlowSolver::ComputeSpectralRadii() {
     const Face& f = mesh_.face(fi);
     if (fi < ni) {
       const State w = 0.5 * (w_.col(f.left) + w_.col(f.right));
-      spectral_[fi] =
-          radius(w, f.normal, std::abs((f.from_left - f.from_right).dot(f.normal))) * f.length;
+      spectral_[fi] = radius(w, f.normal, grid_flux_[fi] / f.length,
+                             std::abs((f.from_left - f.from_right).dot(f.normal))) *
+                      f.length;
     } else {
       // Half a cell from the centre to the face: the viscous term 2 nu / (2 d) = nu / d.
-      spectral_[fi] =
-          radius(w_.col(f.left), f.normal, 2 * std::abs(f.from_left.dot(f.normal))) * f.length;
+      spectral_[fi] = radius(w_.col(f.left), f.normal, grid_flux_[fi] / f.length,
+                             2 * std::abs(f.from_left.dot(f.normal))) *
+                      f.length;
     }
   }
 #pragma omp parallel for num_threads(threads_) schedule(static)
   for (int c = 0; c < nc; ++c) {
+    // The flux tensor of the current state, which every LU-SGS sweep differences against.
+    const State u = u_.col(c);
+    base_flux_x_.col(c) = EulerFluxConservative(u, Vec2(1, 0), gamma);
+    base_flux_y_.col(c) = EulerFluxConservative(u, Vec2(0, 1), gamma);
     double sum = 0, boundary = 0;
     const int* faces = mesh_.cell_faces_begin(c);
     for (int k = 0; k < mesh_.cell_face_count(c); ++k) {
@@ -638,7 +702,9 @@ void FlowSolver::Evaluate(const Eigen::Matrix4Xd& u, double t, Eigen::Matrix4Xd&
   ComputePrimitives(u);
   ComputeBoundaryStates(t);
   if (options_.numerics.second_order || options_.gas.viscous()) ComputeGradients();
-  if (options_.numerics.second_order) ComputeLimiters();
+  // The Krylov solver's difference quotients keep the limiter of the state they perturb:
+  // smoother products, and a sixth of the residual's cost saved.
+  if (options_.numerics.second_order && !freeze_limiter_) ComputeLimiters();
   ComputeFluxes();
   GatherResidual(r);
 }
@@ -664,19 +730,25 @@ double FlowSolver::UnsteadyNorm(const Eigen::Matrix4Xd& r) const {
   const State inv_scale = State(1 / rho, 1 / (rho * c), 1 / (rho * c), 1 / (rho * c * c)) *
                           ref.length_m / ref.velocity_mps;
   const int nc = mesh_.num_cells();
-#pragma omp parallel for num_threads(threads_) schedule(static)
-  for (int k = 0; k < nc; ++k)
-    norm_terms_[k] = (r.col(k).cwiseProduct(inv_scale) / mesh_.cell_area(k)).squaredNorm();
-  double sum = 0;
-  for (int k = 0; k < nc; ++k) sum += norm_terms_[k];  // fixed order: reproducible
+  const double sum = BlockSum(nc, threads_, norm_terms_, [&](int k) {
+    return (r.col(k).cwiseProduct(inv_scale) / mesh_.cell_area(k)).squaredNorm();
+  });
   return std::sqrt(sum / nc);
 }
 
 bool FlowSolver::CheckPhysical(const Eigen::Matrix4Xd& u, std::string* message) const {
   const double gamma = options_.gas.gamma;
+  auto bad = [&](int c) {
+    const State w = ToPrimitive(u.col(c), gamma);
+    return !(w[0] > 0) || !(w[3] > 0) || !std::isfinite(w[1]) || !std::isfinite(w[2]);
+  };
+  // Counted over the threads; the first bad cell is then found serially (a failure is rare).
+  if (BlockSum(mesh_.num_cells(), threads_, norm_terms_,
+               [&](int c) { return bad(c) ? 1.0 : 0.0; }) == 0)
+    return true;
   for (int c = 0; c < mesh_.num_cells(); ++c) {
     const State w = ToPrimitive(u.col(c), gamma);
-    if (!(w[0] > 0) || !(w[3] > 0) || !std::isfinite(w[1]) || !std::isfinite(w[2])) {
+    if (bad(c)) {
       *message = "non-physical state (density " + FormatReal(w[0]) + " kg/m^3, pressure " +
                  FormatReal(w[3]) + " Pa) in the cell at " + PointText(mesh_.cell_centroid(c)) +
                  " at t = " + FormatReal(time_s_) + " s";
@@ -689,7 +761,45 @@ bool FlowSolver::CheckPhysical(const Eigen::Matrix4Xd& u, std::string* message) 
 StepReport FlowSolver::Step(double dt_s) {
   PANTO_CHECK(dt_s > 0 && std::isfinite(dt_s),
               "flow step dt = " + FormatReal(dt_s) + " s: must be positive and finite");
+  // Once the mesh has moved, BDF2's grid fluxes remember the last step's motion: a step without
+  // new nodes is a step with the nodes held where they are.
+  if (moving_) return Step(dt_s, mesh_.nodes());
   return options_.time.scheme == TimeScheme::kExplicitRk3 ? StepRk3(dt_s) : StepDualTime(dt_s);
+}
+
+StepReport FlowSolver::Step(double dt_s, const std::vector<Vec2>& nodes_at_end) {
+  PANTO_CHECK(dt_s > 0 && std::isfinite(dt_s),
+              "flow step dt = " + FormatReal(dt_s) + " s: must be positive and finite");
+  PANTO_CHECK(options_.time.scheme == TimeScheme::kDualTimeBdf2,
+              "a moving mesh needs flow.time.scheme bdf2_dual_time (rk3 is for fixed meshes)");
+  // Swept areas of the faces, nodes moving linearly over the step: the quadrilateral between a
+  // face's old and new positions, positive when it moves along its normal. In 2D this is exact,
+  // so the discrete geometric conservation law holds to round-off.
+  const std::vector<Vec2>& old_nodes = mesh_.nodes();
+  PANTO_CHECK(nodes_at_end.size() == old_nodes.size(),
+              "moving the flow mesh: " + std::to_string(nodes_at_end.size()) + " nodes given for " +
+                  std::to_string(old_nodes.size()));
+  for (int fi = 0; fi < mesh_.num_faces(); ++fi) {
+    const Face& f = mesh_.face(fi);
+    const Vec2 &a = old_nodes[f.nodes[0]], &b = old_nodes[f.nodes[1]];
+    const Vec2 &a1 = nodes_at_end[f.nodes[0]], &b1 = nodes_at_end[f.nodes[1]];
+    // Shoelace over (a, a1, b1, b).
+    swept_[fi] = 0.5 * ((a.x() * a1.y() - a1.x() * a.y()) + (a1.x() * b1.y() - b1.x() * a1.y()) +
+                        (b1.x() * b.y() - b.x() * b1.y()) + (b.x() * a.y() - a.x() * b.y()));
+  }
+  old_nodes_ = old_nodes;
+  const int bad = mesh_.MoveNodes(nodes_at_end);
+  PANTO_CHECK(bad < 0, "moving the flow mesh inverts the cell at " +
+                           PointText(mesh_.cell_centroid(bad)) +
+                           " at t = " + FormatReal(time_s_ + dt_s) + " s");
+  ComputeLsqMatrices();
+  moving_ = true;
+  const StepReport report = StepDualTime(dt_s);
+  if (report.failed) {
+    mesh_.MoveNodes(old_nodes_);  // back to the state before the step
+    ComputeLsqMatrices();
+  }
+  return report;
 }
 
 StepReport FlowSolver::StepRk3(double dt) {
@@ -726,6 +836,198 @@ StepReport FlowSolver::StepRk3(double dt) {
   return report;
 }
 
+void FlowSolver::UnsteadyResidual(const Eigen::Matrix4Xd& u, double t, Eigen::Matrix4Xd& r) {
+  Evaluate(u, t, r);
+  const int nc = mesh_.num_cells();
+  const Bdf2Weights& b = bdf2_;
+  if (moving_) {
+#pragma omp parallel for num_threads(threads_) schedule(static)
+    for (int c = 0; c < nc; ++c)
+      r.col(c) += (b.a0 * mesh_.cell_area(c) * u.col(c) + b.a1 * area_n_[c] * u_n_.col(c) +
+                   b.a2 * area_nm1_[c] * u_nm1_.col(c)) /
+                  b.dt;
+  } else {
+#pragma omp parallel for num_threads(threads_) schedule(static)
+    for (int c = 0; c < nc; ++c)
+      r.col(c) +=
+          mesh_.cell_area(c) / b.dt * (b.a0 * u.col(c) + b.a1 * u_n_.col(c) + b.a2 * u_nm1_.col(c));
+  }
+}
+
+void FlowSolver::LuSgsSweep(const Eigen::Matrix4Xd& rhs, Eigen::Matrix4Xd& du) {
+  // One LU-SGS sweep on (D + L + U) du = rhs, with D = sum of face spectral radii times
+  // (1/CFL + 1/2) + a0 area/dt and the off-diagonal blocks from flux differences about the
+  // current state (Sharov and Nakahashi's matrix-free form). Spectral radii and the base fluxes
+  // must be current (ComputeSpectralRadii).
+  const double inv_cfl = 1.0 / options_.time.pseudo_cfl;
+  const double gamma = options_.gas.gamma;
+  auto off_diagonal = [&](int c, int colour, bool lower) {
+    State sum = State::Zero();
+    const int* faces = mesh_.cell_faces_begin(c);
+    for (int k = 0; k < mesh_.cell_face_count(c); ++k) {
+      const int fi = faces[k];
+      const Face& f = mesh_.face(fi);
+      if (f.boundary()) continue;
+      const int other = f.left == c ? f.right : f.left;
+      if (lower ? colour_of_[other] >= colour : colour_of_[other] <= colour) continue;
+      const Vec2 n = f.left == c ? f.normal : Vec2(-f.normal);
+      const State uo = u_.col(other), duo = du.col(other);
+      const State df = EulerFluxConservative(uo + duo, n, gamma) -
+                       (base_flux_x_.col(other) * n.x() + base_flux_y_.col(other) * n.y());
+      const double swept = f.left == c ? grid_flux_[fi] : -grid_flux_[fi];
+      sum += 0.5 * (df * f.length - swept * duo - spectral_[fi] * duo);
+    }
+    return sum;
+  };
+  // A boundary face has no neighbour to share its flux Jacobian with: all of it is diagonal.
+  auto diagonal = [&](int c) {
+    return spectral_sum_[c] * (inv_cfl + 0.5) + 0.5 * spectral_boundary_[c] +
+           bdf2_.a0 * mesh_.cell_area(c) / bdf2_.dt;
+  };
+  // One parallel region for both sweeps: a colour's cells are shared out, and the barrier at
+  // the end of each `omp for` orders the colours (a region per colour costs more than the
+  // work of a small colour).
+  const int colours = num_colours();
+#pragma omp parallel num_threads(threads_)
+  {
+    for (int colour = 0; colour < colours; ++colour) {
+#pragma omp for schedule(static)
+      for (int k = colour_start_[colour]; k < colour_start_[colour + 1]; ++k) {
+        const int c = colour_cells_[k];
+        du.col(c) = (rhs.col(c) - off_diagonal(c, colour, true)) / diagonal(c);
+      }
+    }
+    for (int colour = colours - 1; colour >= 0; --colour) {
+#pragma omp for schedule(static)
+      for (int k = colour_start_[colour]; k < colour_start_[colour + 1]; ++k) {
+        const int c = colour_cells_[k];
+        du.col(c) -= off_diagonal(c, colour, false) / diagonal(c);
+      }
+    }
+  }
+}
+
+double FlowSolver::Dot(const Eigen::Matrix4Xd& a, const Eigen::Matrix4Xd& b) const {
+  return BlockSum(mesh_.num_cells(), threads_, norm_terms_,
+                  [&](int c) { return a.col(c).dot(b.col(c)); });
+}
+
+namespace {
+
+// f(c) for every cell, shared out over the threads.
+template <class F>
+void ForEachCell(int cells, int threads, F&& f) {
+#pragma omp parallel for num_threads(threads) schedule(static)
+  for (int c = 0; c < cells; ++c) f(c);
+}
+
+}  // namespace
+
+void FlowSolver::NewtonKrylovUpdate(double t_new) {
+  // Flexible GMRES, right-preconditioned by one LU-SGS sweep, on J du = -F with J v from a
+  // finite difference of the unsteady residual F. Vectors of the residual space are scaled as
+  // UnsteadyNorm scales them (per variable, per unit area), so the Krylov inner products weigh
+  // cells and variables as the convergence test does. Every vector operation runs over the
+  // threads: serial ones would leave the other cores waiting.
+  const int m = options_.time.krylov_dimension;
+  const int nc = mesh_.num_cells();
+  if (static_cast<int>(krylov_v_.size()) != m + 1) {
+    krylov_v_.assign(m + 1, Eigen::Matrix4Xd::Zero(4, nc));
+    krylov_z_.assign(m, Eigen::Matrix4Xd::Zero(4, nc));
+    krylov_weight_.setZero(4, nc);
+  }
+  const ReferenceOptions& ref = options_.reference;
+  const double rho = ref.density_kg_m3, c0 = ref.sound_speed_mps;
+  // Conservative variables and their residuals in acoustic units.
+  const State inv_scale(1 / rho, 1 / (rho * c0), 1 / (rho * c0), 1 / (rho * c0 * c0));
+  const State inv_scale_sq = inv_scale.cwiseAbs2();
+  auto& W = krylov_weight_;
+  Eigen::Matrix4Xd& v0 = krylov_v_[0];
+  ForEachCell(nc, threads_, [&](int c) {
+    W.col(c) = inv_scale / mesh_.cell_area(c);
+    v0.col(c) = -residual_.col(c).cwiseProduct(W.col(c));
+    du_.col(c).setZero();
+  });
+  const double beta = std::sqrt(Dot(v0, v0));
+  if (!(beta > 0)) return;
+  ForEachCell(nc, threads_, [&](int c) { v0.col(c) /= beta; });
+  // Norm of a vector of the unknowns' space, in acoustic units.
+  auto unknown_norm = [&](const Eigen::Matrix4Xd& x) {
+    return std::sqrt(BlockSum(nc, threads_, norm_terms_,
+                              [&](int c) { return x.col(c).cwiseAbs2().dot(inv_scale_sq); }));
+  };
+  Eigen::MatrixXd h = Eigen::MatrixXd::Zero(m + 1, m);
+  Eigen::VectorXd g = Eigen::VectorXd::Zero(m + 1), cs = Eigen::VectorXd::Zero(m),
+                  sn = Eigen::VectorXd::Zero(m);
+  g[0] = beta;
+  ForEachCell(nc, threads_, [&](int c) {
+    u_base_.col(c) = u_.col(c);
+    residual_base_.col(c) = residual_.col(c);
+  });
+  const double u_norm = unknown_norm(u_base_);
+  int j = 0;
+  for (; j < m; ++j) {
+    // The preconditioner at the residual's own size, where the sweep's flux differences are
+    // nearly linear.
+    const Eigen::Matrix4Xd& vj = krylov_v_[j];
+    ForEachCell(nc, threads_,
+                [&](int c) { stage_rhs_.col(c) = beta * vj.col(c).cwiseQuotient(W.col(c)); });
+    Eigen::Matrix4Xd& zj = krylov_z_[j];
+    LuSgsSweep(stage_rhs_, zj);
+    ForEachCell(nc, threads_, [&](int c) { zj.col(c) /= beta; });
+    const double z_norm = unknown_norm(zj);
+    if (!(z_norm > 0)) break;
+    const double eps = 1e-7 * (1 + u_norm) / z_norm;
+    ForEachCell(nc, threads_, [&](int c) { u_stage_.col(c) = u_base_.col(c) + eps * zj.col(c); });
+    freeze_limiter_ = true;
+    UnsteadyResidual(u_stage_, t_new, residual_);
+    freeze_limiter_ = false;
+    Eigen::Matrix4Xd& w = krylov_v_[j + 1];
+    ForEachCell(nc, threads_, [&](int c) {
+      w.col(c) = (residual_.col(c) - residual_base_.col(c)).cwiseProduct(W.col(c)) / eps;
+    });
+    for (int i = 0; i <= j; ++i) {  // modified Gram-Schmidt
+      h(i, j) = Dot(w, krylov_v_[i]);
+      const Eigen::Matrix4Xd& vi = krylov_v_[i];
+      const double hij = h(i, j);
+      ForEachCell(nc, threads_, [&](int c) { w.col(c) -= hij * vi.col(c); });
+    }
+    h(j + 1, j) = std::sqrt(Dot(w, w));
+    if (h(j + 1, j) > 0) {
+      const double inv = 1.0 / h(j + 1, j);
+      ForEachCell(nc, threads_, [&](int c) { w.col(c) *= inv; });
+    }
+    for (int i = 0; i < j; ++i) {  // earlier rotations on the new column
+      const double a = h(i, j), b = h(i + 1, j);
+      h(i, j) = cs[i] * a + sn[i] * b;
+      h(i + 1, j) = -sn[i] * a + cs[i] * b;
+    }
+    const double r = std::hypot(h(j, j), h(j + 1, j));
+    cs[j] = r > 0 ? h(j, j) / r : 1.0;
+    sn[j] = r > 0 ? h(j + 1, j) / r : 0.0;
+    h(j, j) = r;
+    h(j + 1, j) = 0;
+    g[j + 1] = -sn[j] * g[j];
+    g[j] = cs[j] * g[j];
+    if (std::abs(g[j + 1]) <= options_.time.krylov_tolerance * beta || !(h(j, j) > 0)) {
+      ++j;
+      break;
+    }
+  }
+  krylov_iterations_ += j;
+  // du = Z y with H y = g (upper triangular after the rotations).
+  Eigen::VectorXd y = Eigen::VectorXd::Zero(j);
+  for (int i = j - 1; i >= 0; --i) {
+    double sum = g[i];
+    for (int k = i + 1; k < j; ++k) sum -= h(i, k) * y[k];
+    y[i] = h(i, i) != 0 ? sum / h(i, i) : 0.0;
+  }
+  ForEachCell(nc, threads_, [&](int c) {
+    for (int i = 0; i < j; ++i) du_.col(c) += y[i] * krylov_z_[i].col(c);
+    u_.col(c) = u_base_.col(c);
+  });
+}
+
 StepReport FlowSolver::StepDualTime(double dt) {
   StepReport report;
   const int nc = mesh_.num_cells();
@@ -738,6 +1040,14 @@ StepReport FlowSolver::StepDualTime(double dt) {
     a1 = -(1 + w);
     a2 = w * w / (1 + w);
   }
+  bdf2_ = {a0, a1, a2, dt};
+  if (moving_) {
+    // Grid fluxes that make BDF2 keep a uniform flow uniform: with a0 + a1 + a2 = 0,
+    // a0 A^n+1 + a1 A^n + a2 A^n-1 = sum over faces of (a0 dA^n+1 - a2 dA^n).
+#pragma omp parallel for num_threads(threads_) schedule(static)
+    for (int fi = 0; fi < mesh_.num_faces(); ++fi)
+      grid_flux_[fi] = (a0 * swept_[fi] - a2 * swept_previous_[fi]) / dt;
+  }
   u_n_ = u_;
   // Initial guess: linear extrapolation in time when asked for (and physical). It saves inner
   // iterations when the step resolves the flow, but amplifies the error left by unconverged
@@ -748,16 +1058,12 @@ StepReport FlowSolver::StepDualTime(double dt) {
     std::string ignored;
     if (!CheckPhysical(u_, &ignored)) u_ = u_n_;
   }
-  const double inv_cfl = 1.0 / options_.time.pseudo_cfl;
-  const double gamma = options_.gas.gamma;
+  const bool krylov = options_.time.inner_solver == InnerSolver::kNewtonKrylov;
+  const long krylov_before = krylov_iterations_;
   double norm0 = 0, norm = 0;
   int iteration = 0;
   for (;; ++iteration) {
-    Evaluate(u_, t_new, residual_);
-#pragma omp parallel for num_threads(threads_) schedule(static)
-    for (int c = 0; c < nc; ++c)
-      residual_.col(c) +=
-          mesh_.cell_area(c) / dt * (a0 * u_.col(c) + a1 * u_n_.col(c) + a2 * u_nm1_.col(c));
+    UnsteadyResidual(u_, t_new, residual_);
     norm = UnsteadyNorm(residual_);
     if (iteration == 0) norm0 = norm;
     if (norm <= options_.time.inner_tolerance * norm0 || norm < 1e-14) break;
@@ -765,46 +1071,12 @@ StepReport FlowSolver::StepDualTime(double dt) {
       report.converged = false;
       break;
     }
-    // One LU-SGS sweep on (D + L + U) dU = -R*, with D = sum of face spectral radii times
-    // (1/CFL + 1/2) + a0 area/dt and the off-diagonal blocks from flux differences
-    // (Sharov and Nakahashi's matrix-free form).
     ComputeSpectralRadii();
-    auto off_diagonal = [&](int c, int colour, bool lower) {
-      State sum = State::Zero();
-      const int* faces = mesh_.cell_faces_begin(c);
-      for (int k = 0; k < mesh_.cell_face_count(c); ++k) {
-        const int fi = faces[k];
-        const Face& f = mesh_.face(fi);
-        if (f.boundary()) continue;
-        const int other = f.left == c ? f.right : f.left;
-        if (lower ? colour_of_[other] >= colour : colour_of_[other] <= colour) continue;
-        const Vec2 n = f.left == c ? f.normal : Vec2(-f.normal);
-        const State uo = u_.col(other), duo = du_.col(other);
-        const State df =
-            EulerFluxConservative(uo + duo, n, gamma) - EulerFluxConservative(uo, n, gamma);
-        sum += 0.5 * (df * f.length - spectral_[fi] * duo);
-      }
-      return sum;
-    };
-    // A boundary face has no neighbour to share its flux Jacobian with: all of it is diagonal.
-    auto diagonal = [&](int c) {
-      return spectral_sum_[c] * (inv_cfl + 0.5) + 0.5 * spectral_boundary_[c] +
-             a0 * mesh_.cell_area(c) / dt;
-    };
-    const int colours = num_colours();
-    for (int colour = 0; colour < colours; ++colour) {
-#pragma omp parallel for num_threads(threads_) schedule(static)
-      for (int k = colour_start_[colour]; k < colour_start_[colour + 1]; ++k) {
-        const int c = colour_cells_[k];
-        du_.col(c) = (-residual_.col(c) - off_diagonal(c, colour, true)) / diagonal(c);
-      }
-    }
-    for (int colour = colours - 1; colour >= 0; --colour) {
-#pragma omp parallel for num_threads(threads_) schedule(static)
-      for (int k = colour_start_[colour]; k < colour_start_[colour + 1]; ++k) {
-        const int c = colour_cells_[k];
-        du_.col(c) -= off_diagonal(c, colour, false) / diagonal(c);
-      }
+    if (krylov) {
+      NewtonKrylovUpdate(t_new);
+    } else {
+      stage_rhs_ = -residual_;
+      LuSgsSweep(stage_rhs_, du_);
     }
     u_ += du_;
     if (!CheckPhysical(u_, &report.message)) {
@@ -818,7 +1090,15 @@ StepReport FlowSolver::StepDualTime(double dt) {
     }
   }
   report.inner_iterations = iteration;
+  report.krylov_iterations = static_cast<int>(krylov_iterations_ - krylov_before);
   report.residual_drop = norm0 > 0 ? norm / norm0 : 0.0;
+  if (moving_) {
+    swept_previous_.swap(swept_);
+    for (int c = 0; c < nc; ++c) {
+      area_nm1_[c] = area_n_[c];
+      area_n_[c] = mesh_.cell_area(c);
+    }
+  }
   u_nm1_ = u_n_;
   dt_previous_ = dt;
   time_s_ = t_new;
@@ -829,6 +1109,34 @@ StepReport FlowSolver::StepDualTime(double dt) {
   evaluated_current_ = false;
   report.time_s = time_s_;
   return report;
+}
+
+FlowSolver::Checkpoint FlowSolver::Save() const {
+  return {u_,      u_n_,          u_nm1_,          time_s_, dt_previous_, steps_taken_,
+          moving_, mesh_.nodes(), swept_previous_, area_n_, area_nm1_,    incoming_};
+}
+
+void FlowSolver::Restore(const Checkpoint& k) {
+  PANTO_CHECK(k.u.cols() == u_.cols() && k.nodes.size() == mesh_.nodes().size(),
+              "flow checkpoint: it holds " + std::to_string(k.u.cols()) +
+                  " cells, the solver's mesh " + std::to_string(u_.cols()));
+  u_ = k.u;
+  u_n_ = k.u_n;
+  u_nm1_ = k.u_nm1;
+  time_s_ = k.time_s;
+  dt_previous_ = k.dt_previous;
+  steps_taken_ = k.steps_taken;
+  moving_ = k.moving;
+  swept_previous_ = k.swept_previous;
+  area_n_ = k.area_n;
+  area_nm1_ = k.area_nm1;
+  incoming_ = k.incoming;
+  if (mesh_.nodes() != k.nodes) {
+    PANTO_CHECK(mesh_.MoveNodes(k.nodes) < 0, "flow checkpoint: its mesh has an inverted cell");
+    ComputeLsqMatrices();
+  }
+  Evaluate(u_, time_s_, residual_);  // primitives, gradients and forces of the restored state
+  evaluated_current_ = true;
 }
 
 GroupForce FlowSolver::Force(const std::string& group) const {

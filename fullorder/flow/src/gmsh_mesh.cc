@@ -17,6 +17,7 @@ namespace panto::flow {
 const EnumNames<MeshSource>& MeshSourceNames() {
   static const EnumNames<MeshSource> names = {{MeshSource::kRectangle, "rectangle"},
                                               {MeshSource::kCylinderChannel, "cylinder_channel"},
+                                              {MeshSource::kPanhead, "panhead"},
                                               {MeshSource::kFile, "file"}};
   return names;
 }
@@ -38,6 +39,28 @@ bool MeshOptions::IsValid(std::string* error) const {
         c.centre_y_m - outer <= 0 || c.centre_y_m + outer >= c.height_m)
       return fail("flow.mesh.cylinder: the cylinder with its ring (radius " + FormatReal(outer) +
                   " m) does not fit inside the channel");
+  }
+  if (source == MeshSource::kPanhead) {
+    const PanheadMeshOptions& m = panhead;
+    if (!m.geometry.IsValid(error)) return false;
+    const PanheadGeometry& g = m.geometry;
+    const double half = 0.5 * (g.strip_spacing_m + g.strip.width_m) + m.ring_thickness_m;
+    if (m.upstream_m <= half || m.downstream_m <= half)
+      return fail(
+          "flow.mesh.panhead: upstream_m and downstream_m must reach beyond the strips "
+          "and their rings (" +
+          FormatReal(half) + " m from the midpoint)");
+    if (m.top_m <= g.strip_base_m + g.strip.height_m + m.ring_thickness_m)
+      return fail("flow.mesh.panhead.top_m = " + FormatReal(m.top_m) +
+                  ": the top boundary must lie above the strips and their rings");
+    const double bracket_bottom = g.strip_base_m - g.bracket_gap_m - g.bracket.height_m;
+    if (2 * m.ring_thickness_m >= g.bracket_gap_m ||
+        2 * m.ring_thickness_m >= g.strip_spacing_m - g.strip.width_m ||
+        m.ring_thickness_m >= bracket_bottom)
+      return fail("flow.mesh.panhead.ring_thickness_m = " + FormatReal(m.ring_thickness_m) +
+                  ": the quadrilateral rings of neighbouring bodies (or the roof) would touch");
+    if (m.layer_growth < 1 || m.layer_growth > 2 || m.layers < 1)
+      return fail("flow.mesh.panhead: layers must be >= 1 and layer_growth in [1, 2]");
   }
   return true;
 }
@@ -78,6 +101,28 @@ void BindKeys(KeySchema& schema, MeshOptions* o, const std::string& p) {
               "length of the refined wake behind the cylinder centre");
   schema.Real(pc + "far_size_m", &c->far_size_m, "m", Range::Positive(),
               "triangle size away from the cylinder and its wake");
+  PanheadMeshOptions* h = &o->panhead;
+  const std::string ph = p + "panhead.";
+  schema.Real(ph + "upstream_m", &h->upstream_m, "m", Range::Positive(),
+              "inlet distance ahead of the midpoint between the strips");
+  schema.Real(ph + "downstream_m", &h->downstream_m, "m", Range::Positive(),
+              "outlet distance behind the midpoint between the strips");
+  schema.Real(ph + "top_m", &h->top_m, "m", Range::Positive(),
+              "height of the top boundary above the roof (far field, or the tunnel ceiling)");
+  schema.Real(ph + "body_size_m", &h->body_size_m, "m", Range::Positive(),
+              "cell length along the bodies' surfaces");
+  schema.Integer(ph + "layers", &h->layers, Range::AtLeast(1),
+                 "quadrilateral layers in the ring round each body");
+  schema.Real(ph + "ring_thickness_m", &h->ring_thickness_m, "m", Range::Positive(),
+              "thickness of the quadrilateral ring round each body");
+  schema.Real(ph + "layer_growth", &h->layer_growth, "", Range::Closed(1.0, 2.0),
+              "ratio of successive layer thicknesses in the rings");
+  schema.Real(ph + "near_size_m", &h->near_size_m, "m", Range::Positive(),
+              "triangle size round the bodies and in their wake");
+  schema.Real(ph + "wake_length_m", &h->wake_length_m, "m", Range::Positive(),
+              "length of the refined wake behind the rear strip");
+  schema.Real(ph + "far_size_m", &h->far_size_m, "m", Range::Positive(),
+              "triangle size away from the panhead");
 }
 
 namespace {
@@ -288,6 +333,101 @@ void BuildCylinderChannel(const CylinderChannelOptions& c) {
   AddNamedGroup(2, blocks, "fluid");
 }
 
+// The offset polygon at distance t outside a convex counter-clockwise polygon: each corner moved
+// along its bisector so that both adjacent sides are t away (the mitre).
+std::vector<Vec2> Offset(const std::vector<Vec2>& poly, double t) {
+  const size_t n = poly.size();
+  std::vector<Vec2> out(n);
+  for (size_t k = 0; k < n; ++k) {
+    const Vec2 a = poly[(k + n - 1) % n], b = poly[k], c = poly[(k + 1) % n];
+    const Vec2 ea = (b - a).normalized(), ec = (c - b).normalized();
+    const Vec2 na(ea.y(), -ea.x()), nc(ec.y(), -ec.x());  // outward normals
+    out[k] = b + t * (na + nc) / (1 + na.dot(nc));
+  }
+  return out;
+}
+
+// A convex body wrapped in a ring of quadrilateral layers: one transfinite patch per side.
+// Returns the body's curves (its wall), the ring's outer curves (a hole in the triangle region)
+// and the ring's surfaces.
+struct Ring {
+  std::vector<int> wall, outer, surfaces;
+};
+Ring AddRing(const std::vector<Vec2>& body, const PanheadMeshOptions& m) {
+  namespace geo = gmsh::model::geo;
+  const std::vector<Vec2> outer = Offset(body, m.ring_thickness_m);
+  const size_t n = body.size();
+  std::vector<int> inner_pt(n), outer_pt(n), spoke(n);
+  for (size_t k = 0; k < n; ++k) {
+    inner_pt[k] = geo::addPoint(body[k].x(), body[k].y(), 0);
+    outer_pt[k] = geo::addPoint(outer[k].x(), outer[k].y(), 0);
+    spoke[k] = geo::addLine(inner_pt[k], outer_pt[k]);
+    geo::mesh::setTransfiniteCurve(spoke[k], m.layers + 1, "Progression", m.layer_growth);
+  }
+  Ring ring;
+  for (size_t k = 0; k < n; ++k) {
+    const size_t j = (k + 1) % n;
+    const int inner_side = geo::addLine(inner_pt[k], inner_pt[j]);
+    const int outer_side = geo::addLine(outer_pt[k], outer_pt[j]);
+    const int cells =
+        std::max(2, static_cast<int>(std::lround((body[j] - body[k]).norm() / m.body_size_m)));
+    geo::mesh::setTransfiniteCurve(inner_side, cells + 1);
+    geo::mesh::setTransfiniteCurve(outer_side, cells + 1);
+    const int loop = geo::addCurveLoop({inner_side, spoke[j], -outer_side, -spoke[k]});
+    const int patch = geo::addPlaneSurface({loop});
+    geo::mesh::setTransfiniteSurface(patch);
+    geo::mesh::setRecombine(2, patch);
+    ring.wall.push_back(inner_side);
+    ring.outer.push_back(outer_side);
+    ring.surfaces.push_back(patch);
+  }
+  return ring;
+}
+
+void BuildPanhead(const PanheadMeshOptions& m) {
+  namespace geo = gmsh::model::geo;
+  const PanheadGeometry& g = m.geometry;
+  const Ring front = AddRing(g.FrontStrip(), m), rear = AddRing(g.RearStrip(), m);
+  const Ring bracket = AddRing(g.Bracket(), m);
+  const double x0 = -m.upstream_m, x1 = m.downstream_m, h = m.top_m, s = m.far_size_m;
+  const int q0 = geo::addPoint(x0, 0, 0, s), q1 = geo::addPoint(x1, 0, 0, s);
+  const int q2 = geo::addPoint(x1, h, 0, s), q3 = geo::addPoint(x0, h, 0, s);
+  const int roof = geo::addLine(q0, q1), outlet = geo::addLine(q1, q2);
+  const int top = geo::addLine(q2, q3), inlet = geo::addLine(q3, q0);
+  std::vector<int> loops = {geo::addCurveLoop({roof, outlet, top, inlet})};
+  for (const Ring* r : {&front, &rear, &bracket}) loops.push_back(geo::addCurveLoop(r->outer));
+  const int field_surface = geo::addPlaneSurface(loops);
+  geo::synchronize();
+
+  // The refined box: round the bodies and down the wake, growing to the far size over a band.
+  namespace field = gmsh::model::mesh::field;
+  const double bottom = g.strip_base_m - g.bracket_gap_m - g.bracket.height_m;
+  const double ring = m.ring_thickness_m;
+  const int near = field::add("Box");
+  field::setNumber(near, "VIn", m.near_size_m);
+  field::setNumber(near, "VOut", m.far_size_m);
+  field::setNumber(near, "XMin", -0.5 * (g.strip_spacing_m + g.strip.width_m) - 3 * ring - 0.05);
+  field::setNumber(near, "XMax", 0.5 * g.strip_spacing_m + m.wake_length_m);
+  field::setNumber(near, "YMin", bottom - 3 * ring - 0.05);
+  field::setNumber(near, "YMax", g.strip_base_m + g.strip.height_m + 3 * ring + 0.05);
+  field::setNumber(near, "Thickness", 0.3);
+  field::setAsBackgroundMesh(near);
+  gmsh::option::setNumber("Mesh.MeshSizeExtendFromBoundary", 1);
+  gmsh::option::setNumber("Mesh.Algorithm", 6);
+
+  AddNamedGroup(1, {inlet}, "inlet");
+  AddNamedGroup(1, {outlet}, "outlet");
+  AddNamedGroup(1, {top}, "top");
+  AddNamedGroup(1, {roof}, kRoofGroup);
+  AddNamedGroup(1, front.wall, kFrontStripGroup);
+  AddNamedGroup(1, rear.wall, kRearStripGroup);
+  AddNamedGroup(1, bracket.wall, kBracketGroup);
+  std::vector<int> surfaces = {field_surface};
+  for (const Ring* r : {&front, &rear, &bracket})
+    surfaces.insert(surfaces.end(), r->surfaces.begin(), r->surfaces.end());
+  AddNamedGroup(2, surfaces, "fluid");
+}
+
 }  // namespace
 
 MeshData MakeMeshData(const MeshOptions& options) {
@@ -300,8 +440,10 @@ MeshData MakeMeshData(const MeshOptions& options) {
     gmsh::model::add("panto");
     if (options.source == MeshSource::kRectangle)
       BuildRectangle(options.rectangle);
-    else
+    else if (options.source == MeshSource::kCylinderChannel)
       BuildCylinderChannel(options.cylinder);
+    else
+      BuildPanhead(options.panhead);
     gmsh::model::mesh::generate(2);
     return ExtractModel(source);
   });

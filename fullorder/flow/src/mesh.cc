@@ -246,48 +246,27 @@ Mesh Mesh::Build(const MeshData& data, const std::vector<PeriodicPair>& periodic
     glued[ga] = glued[gb] = true;
   }
 
-  // Cell geometry, from the (snapped) nodes.
-  for (int c = 0; c < n_cells; ++c) {
-    const int* nodes = m.cell_nodes_begin(c);
-    const int count = m.cell_node_count(c);
-    double area = 0;
-    Vec2 centroid(0, 0);  // of the polygon: exact for any simple polygon
-    for (int k = 0; k < count; ++k) {
-      const Vec2& a = m.nodes_[nodes[k]];
-      const Vec2& b = m.nodes_[nodes[(k + 1) % count]];
-      area += 0.5 * Cross(a, b);
-      centroid += (a + b) * Cross(a, b);
-    }
-    m.cell_area_[c] = area;
-    m.cell_centroid_[c] = centroid / (6.0 * area);
-  }
-
   auto make_face = [&](const RawFace& r, int group) {
     Face f;
     f.left = r.left;
     f.right = r.right;
     f.group = group;
     f.nodes = {r.n0, r.n1};
-    const Vec2 a = m.nodes_[r.n0], b = m.nodes_[r.n1];
-    const Vec2 t = b - a;
-    f.length = t.norm();
-    PANTO_CHECK(f.length > 0, src + ": zero-length edge at " + PointText(a));
-    f.normal = Vec2(t.y(), -t.x()) / f.length;  // outward of a counter-clockwise left cell
-    f.centroid = 0.5 * (a + b);
-    f.from_left = f.centroid - m.cell_centroid_[r.left];
-    if (r.right >= 0) f.from_right = f.centroid - m.cell_centroid_[r.right];
+    PANTO_CHECK(m.nodes_[r.n0] != m.nodes_[r.n1],
+                src + ": zero-length edge at " + PointText(m.nodes_[r.n0]));
     return f;
   };
 
   // Interior faces, then the periodic ones seen through their translation.
   for (size_t f = 0; f < raw.size(); ++f)
     if (raw[f].right >= 0) m.faces_.push_back(make_face(raw[f], -1));
+  m.first_periodic_face_ = static_cast<int>(m.faces_.size());
   for (size_t k = 0; k < periodic_faces.size(); ++k) {
     Face face = make_face(raw[periodic_faces[k][0]], -1);
     face.right = raw[periodic_faces[k][1]].left;
-    face.from_right = face.centroid - (m.cell_centroid_[face.right] - periodic_shift[k]);
     m.faces_.push_back(face);
   }
+  m.periodic_shift_ = std::move(periodic_shift);
   m.num_interior_faces_ = static_cast<int>(m.faces_.size());
 
   // Boundary faces, group by group.
@@ -316,7 +295,67 @@ Mesh Mesh::Build(const MeshData& data, const std::vector<PeriodicPair>& periodic
     m.cell_faces_[fill[m.faces_[f].left]++] = f;
     if (m.faces_[f].right >= 0) m.cell_faces_[fill[m.faces_[f].right]++] = f;
   }
+  m.ComputeGeometry();
   return m;
+}
+
+void Mesh::ComputeGeometry() {
+  const int n_cells = num_cells();
+  for (int c = 0; c < n_cells; ++c) {
+    const int* nodes = cell_nodes_begin(c);
+    const int count = cell_node_count(c);
+    double area = 0;
+    Vec2 centroid(0, 0);  // of the polygon: exact for any simple polygon
+    for (int k = 0; k < count; ++k) {
+      const Vec2& a = nodes_[nodes[k]];
+      const Vec2& b = nodes_[nodes[(k + 1) % count]];
+      area += 0.5 * Cross(a, b);
+      centroid += (a + b) * Cross(a, b);
+    }
+    cell_area_[c] = area;
+    cell_centroid_[c] = centroid / (6.0 * area);
+  }
+  for (int fi = 0; fi < num_faces(); ++fi) {
+    Face& f = faces_[fi];
+    const Vec2 a = nodes_[f.nodes[0]], b = nodes_[f.nodes[1]];
+    const Vec2 t = b - a;
+    f.length = t.norm();
+    f.normal = Vec2(t.y(), -t.x()) / f.length;  // outward of a counter-clockwise left cell
+    f.centroid = 0.5 * (a + b);
+    f.from_left = f.centroid - cell_centroid_[f.left];
+    if (f.right >= 0) {
+      // A periodic face sees its right cell through the translation between the groups.
+      const Vec2 shift = fi >= first_periodic_face_ && fi < num_interior_faces_
+                             ? periodic_shift_[fi - first_periodic_face_]
+                             : Vec2(0, 0);
+      f.from_right = f.centroid - (cell_centroid_[f.right] - shift);
+    }
+  }
+}
+
+int Mesh::FirstBadCell(const std::vector<Vec2>& nodes) const {
+  for (int c = 0; c < num_cells(); ++c) {
+    const int* cell = cell_nodes_begin(c);
+    const int count = cell_node_count(c);
+    for (int k = 0; k < count; ++k) {
+      const Vec2& a = nodes[cell[k]];
+      const Vec2& b = nodes[cell[(k + 1) % count]];
+      const Vec2& d = nodes[cell[(k + 2) % count]];
+      if (!(Cross(b - a, d - b) > 0)) return c;  // a corner turning the wrong way, or flat
+    }
+  }
+  return -1;
+}
+
+int Mesh::MoveNodes(const std::vector<Vec2>& nodes) {
+  PANTO_CHECK(nodes.size() == nodes_.size(), source_ + ": moving " + std::to_string(nodes.size()) +
+                                                 " nodes of a mesh with " +
+                                                 std::to_string(nodes_.size()));
+  const int bad = FirstBadCell(nodes);
+  if (bad >= 0) return bad;
+  nodes_ = nodes;
+  ComputeGeometry();
+  return -1;
 }
 
 int Mesh::FindGroup(const std::string& name) const {

@@ -7,7 +7,8 @@
 // This header holds the models whose forces are known at any instant from time, body motion
 // and inflow alone (none, prescribed, quasi_steady): the integrator evaluates them inside its
 // right-hand side, so they cost no coupling window and no lag. The flow solver's `cfd` model,
-// which must be advanced over a window and iterated, extends this interface in its own issue.
+// which must be advanced over a window and iterated, has its own interface below
+// (WindowedAeroLoadModel, implemented by flow::CfdAeroLoads).
 #pragma once
 
 #include <array>
@@ -98,6 +99,31 @@ class PrescribedAeroLoads final : public AeroLoadModel {
   bool by_position_ = false;
   std::array<LinearSignal, kNumAeroBodies> lift_;
   std::array<bool, kNumAeroBodies> present_{};
+};
+
+// A coupling window for the models whose forces come from advancing a flow (`cfd`): the bodies'
+// motion and the inflow at its two ends, linear in time between them (constant data would cost
+// the coupling an order of accuracy). Positions are absolute vertical displacements from the
+// static equilibrium, the roof's included.
+struct AeroWindow {
+  double t_begin_s = 0, t_end_s = 0;
+  AeroKinematics begin, end;
+  double roof_z_begin_m = 0, roof_z_end_m = 0;
+  double roof_w_begin_mps = 0, roof_w_end_mps = 0;
+  InflowState inflow_begin, inflow_end;
+};
+
+// The `cfd` model's interface: the coupling driver calls Advance for a window, again and again
+// while it iterates the window, and Accept once the window has converged. Every Advance starts
+// from the last accepted state, so an iteration never sees the motion of an earlier one.
+class WindowedAeroLoadModel {
+ public:
+  virtual ~WindowedAeroLoadModel() = default;
+  virtual std::string name() const = 0;
+  // The forces at t_end after advancing from the accepted state (which must be at t_begin).
+  virtual AeroForces Advance(const AeroWindow& window) = 0;
+  // Makes the state reached by the last Advance the accepted one.
+  virtual void Accept() = 0;
 };
 
 // The model of `kind` for a run over [t_begin, t_end] covering [x_begin, x_end].

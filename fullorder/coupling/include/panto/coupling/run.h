@@ -14,6 +14,7 @@
 #include "panto/core/io.h"
 #include "panto/coupling/case.h"
 #include "panto/coupling/passage.h"
+#include "panto/flow/flow_case.h"
 #include "panto/vehicle/vertical_vehicle.h"
 
 namespace panto {
@@ -63,6 +64,9 @@ struct InflowSource {
   nlohmann::json info;
 };
 InflowSource MakeInflowSource(const Case& c);
+// The tunnel inflow of a flow case with flow.inflow.source: tunnel, from the `panto run` case
+// it names (which must have run.inflow: tunnel); an empty source for a free-stream case.
+InflowSource MakeFlowCaseInflow(const flow::FlowCase& c);
 
 // `panto tunnel`: the train-tunnel flow alone. Writes tunnel.csv, summary.json and a figure of
 // the pressure histories to `out_dir` (if not empty).

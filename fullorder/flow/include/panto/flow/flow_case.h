@@ -17,11 +17,16 @@
 #include "panto/core/keys.h"
 #include "panto/flow/flow_solver.h"
 #include "panto/flow/gmsh_mesh.h"
+#include "panto/flow/panhead.h"
+#include "panto/tunnel/tunnel_flow.h"
 
 namespace panto::flow {
 
 enum class InflowProfile { kUniform, kParabolic };
 const EnumNames<InflowProfile>& InflowProfileNames();
+// What an inflow imposes besides the velocity.
+enum class InflowImposes { kTemperature, kDensity };
+const EnumNames<InflowImposes>& InflowImposesNames();
 
 // The undisturbed state: the initial condition and the outside state of every characteristic
 // boundary.
@@ -39,8 +44,29 @@ struct BoundaryOptions {
   // bottom-top.
   std::vector<std::string> periodic;
   InflowProfile inflow_profile = InflowProfile::kUniform;
+  InflowImposes inflow_imposes = InflowImposes::kTemperature;
   double wall_temperature_k = 0;  // 0: adiabatic walls; > 0: isothermal at this temperature
   double relaxation_per_s = 0;    // inflow/outflow: 0 imposed (reflecting), > 0 non-reflecting
+};
+
+// Where the characteristic boundaries' outside state comes from: the free stream, or the 1D
+// train-tunnel model of a `panto run` case (relative air speed, pressure and density at the
+// pantograph, `flow.freestream` then only sets the reference scales).
+enum class InflowSource { kFreestream, kTunnel };
+const EnumNames<InflowSource>& InflowSourceNames();
+struct InflowOptions {
+  InflowSource source = InflowSource::kFreestream;
+  std::string tunnel_case;     // a `panto run` case with run.inflow: tunnel
+  double time_offset_s = 0.0;  // flow time 0 is this time of the passage
+};
+
+// Prescribed motion of the panhead's bodies (panhead meshes only): all fixed, or one body in
+// harmonic plunge z = A sin(2 pi f t).
+struct MotionOptions {
+  std::string plunge_body = "none";  // none, strip_support, bracket or roof
+  double amplitude_m = 0.0;
+  double frequency_hz = 0.0;
+  double rigid_radius_m = 0.02;  // the zone round each body that moves with it rigidly
 };
 
 struct FlowRunOptions {
@@ -60,6 +86,8 @@ struct FlowCaseOptions {
   FlowOptions flow;  // gas, numerics, time; its reference is derived from the free stream
   FreestreamOptions freestream;
   BoundaryOptions boundary;
+  InflowOptions inflow;
+  MotionOptions motion;
   FlowRunOptions run;
 
   bool IsValid(std::string* error) const;
@@ -73,8 +101,9 @@ struct FlowCase : LoadedCaseFile {
   FlowCaseOptions options;
 };
 
-// Whether the case file at `path` is a flow case (its only section is `flow:`), to be run by
-// `panto flow` rather than `panto run`. Throws panto::Error for an unreadable file or bad YAML.
+// Whether the case file at `path` is a flow case (its sections are `flow:` and perhaps the
+// panhead geometry `panhead:`), to be run by `panto flow` rather than `panto run`. Throws
+// panto::Error for an unreadable file or bad YAML.
 bool IsFlowCaseFile(const std::string& path);
 
 // Loads and validates a flow case file. Throws panto::Error with a one-line message.
@@ -83,18 +112,22 @@ FlowCase LoadFlowCase(const std::string& path, const std::vector<std::string>& o
 // The key reference for flow case files (a section of docs/case_reference.md).
 std::string FlowCaseReferenceMarkdown();
 
-// The boundary conditions of a case for `mesh` (throws if a group is missing or doubled).
+// The boundary conditions of a case for `mesh` (throws if a group is missing or doubled). With
+// `tunnel`, the outside states follow its inflow in time (from options.inflow.time_offset_s).
 std::vector<BoundaryCondition> MakeBoundaryConditions(const FlowCaseOptions& options,
-                                                      const Mesh& mesh);
+                                                      const Mesh& mesh,
+                                                      const TunnelFlow* tunnel = nullptr);
 
 struct FlowRunResult {
   nlohmann::json summary;
   bool ok = true;  // false: a step failed (non-physical state); the summary says where
 };
 
-// Meshes, runs and writes the run directory `out_dir`. Throws panto::Error on bad input (before
+// Meshes, runs and writes the run directory `out_dir`. `tunnel` is the inflow of a case with
+// flow.inflow.source: tunnel (required then). Throws panto::Error on bad input (before
 // anything is written).
-FlowRunResult RunFlowCase(const FlowCase& c, const std::string& out_dir, bool progress);
+FlowRunResult RunFlowCase(const FlowCase& c, const std::string& out_dir, bool progress,
+                          const TunnelFlow* tunnel = nullptr);
 
 // Frequency (Hz) of a signal from its upward crossings of its mean, 0 if fewer than three.
 double CrossingFrequency(const std::vector<double>& t, const std::vector<double>& x);

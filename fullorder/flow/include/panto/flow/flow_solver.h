@@ -29,6 +29,10 @@ enum class LimiterKind { kNone, kVenkatakrishnan, kBarthJespersen };
 const EnumNames<LimiterKind>& LimiterNames();
 enum class TimeScheme { kDualTimeBdf2, kExplicitRk3 };
 const EnumNames<TimeScheme>& TimeSchemeNames();
+// The inner solver of dual time: one LU-SGS sweep per iteration, or a Newton step whose linear
+// system is solved by flexible GMRES preconditioned with LU-SGS.
+enum class InnerSolver { kLuSgs, kNewtonKrylov };
+const EnumNames<InnerSolver>& InnerSolverNames();
 enum class BoundaryKind { kFarfield, kInflow, kOutflow, kWall, kSlip, kSymmetry };
 const EnumNames<BoundaryKind>& BoundaryKindNames();
 
@@ -55,8 +59,11 @@ struct TimeOptions {
   int max_inner = 40;              // inner iterations per physical step, >= 1
   double inner_tolerance = 1e-3;   // drop of the unsteady residual that ends a step, in (0, 1)
   bool extrapolate_guess = false;  // start inner iterations from U^n + (U^n - U^n-1) dt/dt_old
-  double cfl = 0.8;                // explicit Runge-Kutta: limit on the acoustic CFL number
-  int threads = 0;                 // OpenMP threads, 0 = all available
+  InnerSolver inner_solver = InnerSolver::kLuSgs;
+  int krylov_dimension = 10;      // Newton-Krylov: GMRES vectors per Newton step, >= 1
+  double krylov_tolerance = 0.1;  // Newton-Krylov: linear residual drop per Newton step
+  double cfl = 0.8;               // explicit Runge-Kutta: limit on the acoustic CFL number
+  int threads = 0;                // OpenMP threads, 0 = all available
 };
 
 struct FlowOptions {
@@ -74,8 +81,11 @@ struct BoundaryCondition {
   std::string group;
   BoundaryKind kind = BoundaryKind::kWall;
   // Far field: the outside state (Riemann invariants decide what enters). Inflow: the velocity
-  // and temperature imposed (p/(rho R) of the state). Outflow: the pressure imposed.
+  // and the temperature (p/(rho R) of the state) or the density imposed. Outflow: the pressure
+  // imposed.
   StateFunction state;
+  // Inflow: impose the state's density instead of its temperature, and with it the mass flux.
+  bool inflow_imposes_density = false;
   // Wall: velocity of the wall (zero if unset). Its normal part must be zero on a fixed mesh.
   std::function<Vec2(double t_s)> wall_velocity;
   double wall_temperature_k = 0;  // wall: > 0 isothermal at this temperature, 0 adiabatic
@@ -96,19 +106,20 @@ struct GroupForce {
 };
 
 struct StepReport {
-  double time_s = 0;         // time reached
-  int inner_iterations = 0;  // dual time; 0 for explicit steps
-  double residual_drop = 0;  // final / first inner residual norm
-  bool converged = true;     // false: the inner iterations hit max_inner
-  bool failed = false;       // non-physical state (negative density or pressure)
-  std::string message;       // what failed, where
+  double time_s = 0;          // time reached
+  int inner_iterations = 0;   // dual time (Newton steps for newton_krylov); 0 for explicit steps
+  int krylov_iterations = 0;  // newton_krylov: GMRES vectors (residual evaluations) in the step
+  double residual_drop = 0;   // final / first inner residual norm
+  bool converged = true;      // false: the inner iterations hit max_inner
+  bool failed = false;        // non-physical state (negative density or pressure)
+  std::string message;        // what failed, where
 };
 
 class FlowSolver {
  public:
-  // `mesh` must outlive the solver. Throws panto::Error if the options are invalid, a group of
-  // the mesh has no boundary condition, a condition names a group the mesh lacks, or a
-  // condition that needs a state has none.
+  // The solver keeps its own copy of `mesh` (which moves with Step(dt, nodes)). Throws
+  // panto::Error if the options are invalid, a group of the mesh has no boundary condition, a
+  // condition names a group the mesh lacks, or a condition that needs a state has none.
   FlowSolver(const Mesh& mesh, const FlowOptions& options, std::vector<BoundaryCondition> bcs);
 
   // Sets the state from primitive values at the cell centroids, at time t0.
@@ -116,8 +127,28 @@ class FlowSolver {
 
   // Advances one physical step of dt_s. On failure the state is left as it was before the step.
   StepReport Step(double dt_s);
+  // Advances one step of dt_s while the mesh's nodes move linearly from where they are to
+  // `nodes_at_end` (same order as mesh().nodes()): the arbitrary Lagrangian-Eulerian form, with
+  // face fluxes from swept areas so that a uniform flow stays uniform to round-off on any
+  // motion (the geometric conservation law). Dual time only. Throws panto::Error if the motion
+  // would invert a cell. On a failed step the mesh and state are left as they were.
+  StepReport Step(double dt_s, const std::vector<Vec2>& nodes_at_end);
   // Largest explicit step for the acoustic CFL number `cfl` (viscous limit included).
   double StableTimeStep(double cfl);
+
+  // Everything a step depends on: a checkpoint taken after a step restores the solver to
+  // exactly that point (the coupling driver's repeated windows, restarts).
+  struct Checkpoint {
+    Eigen::Matrix4Xd u, u_n, u_nm1;
+    double time_s = 0, dt_previous = 0;
+    int steps_taken = 0;
+    bool moving = false;
+    std::vector<Vec2> nodes;
+    std::vector<double> swept_previous, area_n, area_nm1, incoming;
+  };
+  Checkpoint Save() const;
+  // Throws panto::Error if `checkpoint` belongs to a mesh of another size.
+  void Restore(const Checkpoint& checkpoint);
 
   double time() const { return time_s_; }
   const Mesh& mesh() const { return mesh_; }
@@ -141,6 +172,12 @@ class FlowSolver {
   int threads() const { return threads_; }
 
  private:
+  void ComputeLsqMatrices();
+  // F(u) = R(u) + the BDF2 time derivative times the area, at t (weights in bdf2_).
+  void UnsteadyResidual(const Eigen::Matrix4Xd& u, double t, Eigen::Matrix4Xd& r);
+  void LuSgsSweep(const Eigen::Matrix4Xd& rhs, Eigen::Matrix4Xd& du);
+  void NewtonKrylovUpdate(double t_new);  // sets du_ from residual_ = F(u_)
+  double Dot(const Eigen::Matrix4Xd& a, const Eigen::Matrix4Xd& b) const;
   void ComputePrimitives(const Eigen::Matrix4Xd& u);
   // Sets the incoming characteristic of relaxed boundaries from the current state, or relaxes
   // it over a completed step of dt (false if no boundary is relaxed).
@@ -158,7 +195,7 @@ class FlowSolver {
   double UnsteadyNorm(const Eigen::Matrix4Xd& r) const;
   bool CheckPhysical(const Eigen::Matrix4Xd& u, std::string* message) const;
 
-  const Mesh& mesh_;
+  Mesh mesh_;
   FlowOptions options_;
   std::vector<BoundaryCondition> bc_;  // one per mesh group, in the mesh's group order
   int threads_ = 1;
@@ -166,10 +203,24 @@ class FlowSolver {
   int steps_taken_ = 0;
   double dt_previous_ = 0;
 
+  struct Bdf2Weights {
+    double a0 = 1, a1 = -1, a2 = 0, dt = 1;
+  } bdf2_;
+  long krylov_iterations_ = 0;
+  bool freeze_limiter_ = false;  // Evaluate keeps limiter_ (Krylov difference quotients)
+  std::vector<Eigen::Matrix4Xd> krylov_v_, krylov_z_;
+  Eigen::Matrix4Xd krylov_weight_, stage_rhs_, u_base_, residual_base_;
+  Eigen::Matrix4Xd base_flux_x_, base_flux_y_;  // per cell: Euler flux of u_ along x and y
+
   // Workspace, allocated once.
   Eigen::Matrix4Xd u_, u_n_, u_nm1_, u_stage_, w_, residual_, flux_, du_;
   Eigen::Matrix4Xd boundary_w_;   // boundary state per boundary face
   std::vector<double> incoming_;  // per boundary face: p - rho c u_n held by relaxed boundaries
+  // Moving mesh: per face the grid flux (swept area rate along the normal, m^2/s) and the
+  // swept areas of this and the last step (m^2); per cell the areas at t^n and t^n-1.
+  bool moving_ = false;
+  std::vector<double> grid_flux_, swept_, swept_previous_, area_n_, area_nm1_;
+  std::vector<Vec2> old_nodes_;
   std::vector<Eigen::Matrix<double, 2, 4>> gradient_;  // column k: gradient of primitive k
   Eigen::Matrix4Xd limiter_;
   std::vector<Eigen::Matrix2d> lsq_inverse_;
@@ -177,7 +228,7 @@ class FlowSolver {
   std::vector<double> spectral_sum_;        // per cell: sum over its faces
   std::vector<double> spectral_boundary_;   // per cell: sum over its boundary faces
   std::vector<Vec2> force_p_, force_v_;     // per boundary face
-  mutable std::vector<double> norm_terms_;  // per-cell terms of the residual norm
+  mutable std::vector<double> norm_terms_;  // partial sums of blocks of cells (BlockSum)
   std::vector<int> colour_cells_, colour_start_, colour_of_;
   bool evaluated_current_ = false;  // residual_ is R(u_) at time_s_
   State limiter_scale_sq_;

@@ -6,10 +6,11 @@
 
 #include "panto/core/keys.h"
 #include "panto/flow/mesh.h"
+#include "panto/flow/panhead.h"
 
 namespace panto::flow {
 
-enum class MeshSource { kRectangle, kCylinderChannel, kFile };
+enum class MeshSource { kRectangle, kCylinderChannel, kPanhead, kFile };
 const EnumNames<MeshSource>& MeshSourceNames();
 
 // An axis-aligned rectangle meshed as a structured grid (Gmsh transfinite), of quadrilaterals
@@ -35,8 +36,26 @@ struct CylinderChannelOptions {
   double ring_thickness_m = 0.03;  // radial thickness of the quadrilateral ring
   double layer_growth = 1.12;      // ratio of successive layer thicknesses, >= 1
   double wake_size_m = 0.0075;     // triangle size from the cylinder to wake_length_m behind it
-  double wake_length_m = 1.0;      // length of the refined wake region behind the centre
+  double wake_length_m = 0.6;      // length of the refined wake region behind the centre
   double far_size_m = 0.02;        // triangle size elsewhere
+};
+
+// The panhead above the roof (panhead.h): a ring of quadrilateral layers wrapped round each
+// body (an O-grid on its convex section), triangles elsewhere, finer round the bodies and in
+// their wake. Boundary groups: inlet (upstream side), outlet, top, roof, strip_front,
+// strip_rear, bracket.
+struct PanheadMeshOptions {
+  PanheadGeometry geometry;        // bound as panhead.* by the flow case
+  double upstream_m = 1.0;         // inlet distance ahead of the midpoint between the strips
+  double downstream_m = 3.0;       // outlet distance behind it
+  double top_m = 3.0;              // height of the top boundary above the roof
+  double body_size_m = 0.0075;     // cell length along the bodies' surfaces
+  int layers = 4;                  // quadrilateral layers round each body, >= 1
+  double ring_thickness_m = 0.01;  // thickness of each body's quadrilateral ring
+  double layer_growth = 1.0;       // ratio of successive layer thicknesses, in [1, 2]
+  double near_size_m = 0.025;      // triangle size round the bodies and in their wake
+  double wake_length_m = 0.6;      // length of the refined wake behind the rear strip
+  double far_size_m = 0.19;        // triangle size elsewhere
 };
 
 struct MeshOptions {
@@ -44,11 +63,13 @@ struct MeshOptions {
   std::string file;  // a Gmsh .msh file (source: file)
   RectangleMeshOptions rectangle;
   CylinderChannelOptions cylinder;
+  PanheadMeshOptions panhead;
 
   bool IsValid(std::string* error) const;
 };
 
-// The keys flow.mesh.* (source, file, rectangle.*, cylinder.*).
+// The keys flow.mesh.* (source, file, rectangle.*, cylinder.*, panhead.*; the panhead's
+// geometry is bound apart, by the flow case, as panhead.*).
 void BindKeys(KeySchema& schema, MeshOptions* options, const std::string& prefix);
 
 // Meshes the described geometry, or reads options.file. Throws panto::Error naming the file for

@@ -1,8 +1,9 @@
 // The 2D finite-volume mesh: cells (triangles and quadrilaterals), faces with their geometry,
 // and the named boundary groups.
 //
-// A Mesh is built once from raw connectivity (MeshData, as Gmsh or a test produces it) and is
-// constant afterwards; the flow solver only reads it. Faces are stored interior first, then the
+// A Mesh is built once from raw connectivity (MeshData, as Gmsh or a test produces it). Its
+// connectivity is constant afterwards; its nodes may move (MoveNodes), which recomputes the
+// geometry of every cell and face. Faces are stored interior first, then the
 // boundary faces group by group, so a boundary condition loops over one contiguous range.
 // Periodic pairs of boundary groups are joined into interior faces whose right cell is seen
 // through a translation (Face::right_shift), so the solver never needs to know about them.
@@ -62,6 +63,13 @@ class Mesh {
   // whose faces do not match.
   static Mesh Build(const MeshData& data, const std::vector<PeriodicPair>& periodic = {});
 
+  // Moves every node to `nodes` (same count and order) and recomputes the geometry. Returns -1,
+  // or, if a cell would be inverted, flat or non-convex at the new positions, that cell's
+  // index, leaving the mesh as it was.
+  int MoveNodes(const std::vector<Vec2>& nodes);
+  // The first cell that `nodes` would invert or flatten, -1 if none.
+  int FirstBadCell(const std::vector<Vec2>& nodes) const;
+
   int num_cells() const { return static_cast<int>(cell_area_.size()); }
   int num_faces() const { return static_cast<int>(faces_.size()); }
   int num_interior_faces() const { return num_interior_faces_; }
@@ -94,6 +102,8 @@ class Mesh {
   std::string Describe() const;
 
  private:
+  void ComputeGeometry();
+
   std::string source_;
   std::vector<Vec2> nodes_;
   std::vector<int> cell_node_offsets_, cell_nodes_;
@@ -101,6 +111,8 @@ class Mesh {
   std::vector<Vec2> cell_centroid_;
   std::vector<Face> faces_;
   int num_interior_faces_ = 0;
+  int first_periodic_face_ = 0;       // periodic faces: [first_periodic_face_, interior end)
+  std::vector<Vec2> periodic_shift_;  // per periodic face: the right cell's translation
   std::vector<int> cell_face_offsets_, cell_faces_;
   std::vector<BoundaryGroup> groups_;
 };

@@ -1,0 +1,51 @@
+#!/usr/bin/env bash
+# The panhead's refinement study (docs/verification.md): the fixed panhead in the open air,
+# mean and standard deviation of each lift (N) and the mean drag, on four meshes (cell sizes
+# 1.2 times the default's, the default, 1/1.25 and 1/1.9 of it), three steps (2e-4, 1e-4,
+# 5e-5 s) and three inner convergences, and the mean forces over the dynamic pressure at 300,
+# 360 and 420 km/h.
+# Usage: bench/panhead_refinement.sh [BUILD_DIR] [END_TIME_S] [STATISTICS_START_S]
+set -euo pipefail
+here=$(cd "$(dirname "$0")/.." && pwd)
+build=${1:-$here/build}
+end=${2:-0.2}
+start=${3:-0.05}
+out=$(mktemp -d)
+trap 'rm -rf "$out"' EXIT
+case_file="$here/data/cases/flow_panhead_open_360.yaml"
+run() {  # name, overrides...
+  local name=$1; shift
+  local t0=$(date +%s.%N)
+  "$build/apps/panto" flow "$case_file" --out "$out/$name" --quiet --set flow.output.fields_every_s=0 \
+    --set flow.time.end_time_s="$end" --set flow.output.statistics_start_s="$start" "$@" >/dev/null
+  local t1=$(date +%s.%N)
+  python3 - "$out/$name/summary.json" "$name" "$t0" "$t1" <<'PY'
+import json, sys
+j = json.load(open(sys.argv[1]))
+p = j["panhead"]
+q = 0.5 * j["reference"]["density_kg_m3"] * j["reference"]["velocity_mps"] ** 2
+cells = j["mesh"]["cells"]
+wall = float(sys.argv[4]) - float(sys.argv[3])
+row = [sys.argv[2], str(cells), f"{j['end_time_s'] / j['steps']:.1e}"]
+for part in ("strip_support", "bracket", "panhead"):
+    l = p[f"lift_{part}_n"]
+    row += [f"{l['mean']:.1f}", f"{l['std']:.1f}"]
+row += [f"{p['drag_panhead_n']['mean']:.1f}", f"{p['drag_panhead_n']['mean'] / q:.4f}",
+        f"{p['lift_panhead_n']['mean'] / q:.4f}", f"{p['lift_strip_support_frequency_hz']:.0f}",
+        f"{wall:.0f}"]
+print("| " + " | ".join(row) + " |")
+PY
+}
+echo "| run | cells | dt (s) | strip+support lift mean | std | bracket lift mean | std | panhead lift mean | std | panhead drag mean (N) | drag / q (m^2) | lift / q (m^2) | strip lift peak (Hz) | wall (s) |"
+echo "|---|---|---|---|---|---|---|---|---|---|---|---|---|---|"
+m=flow.mesh.panhead
+run "mesh 1.2x coarser" --set $m.body_size_m=0.009 --set $m.near_size_m=0.03 --set $m.far_size_m=0.225
+run "default"
+run "mesh 1.25x finer" --set $m.body_size_m=0.006 --set $m.near_size_m=0.02 --set $m.far_size_m=0.15
+run "mesh 1.9x finer" --set $m.body_size_m=0.004 --set $m.near_size_m=0.01333 --set $m.far_size_m=0.1
+run "dt 2e-4" --set flow.time.dt_s=2e-4
+run "dt 5e-5" --set flow.time.dt_s=5e-5
+run "inner 2 x 6" --set flow.time.max_inner=2 --set flow.time.krylov_dimension=6
+run "inner 4 x 10" --set flow.time.max_inner=4 --set flow.time.krylov_dimension=10 --set flow.time.inner_tolerance=0.01
+run "300 km/h" --set flow.freestream.velocity_mps=83.333
+run "420 km/h" --set flow.freestream.velocity_mps=116.667

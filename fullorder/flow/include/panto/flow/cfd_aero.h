@@ -1,0 +1,53 @@
+// The aerodynamic load model `cfd`: the panhead's 2D flow advanced window by window with the
+// bodies' motion (mesh motion of strip+support, bracket and roof) and the inflow of the tunnel
+// model, returning the lift in newtons on strip+support and bracket. The piece the coupling
+// driver iterates (panto/aero/aero_load_model.h, WindowedAeroLoadModel).
+#pragma once
+
+#include <memory>
+#include <string>
+
+#include "panto/aero/aero_load_model.h"
+#include "panto/flow/flow_case.h"
+#include "panto/flow/mesh_motion.h"
+
+namespace panto::flow {
+
+class CfdAeroLoads final : public WindowedAeroLoadModel {
+ public:
+  // The flow of `options` (a panhead mesh and its boundary lists; run.dt_s is the flow's time
+  // step, which each window is cut into), started at t0 as a uniform flow at `inflow`. The
+  // inflow, outflow and far-field states follow each window's inflow. Throws panto::Error for
+  // a mesh without the panhead's groups or invalid options.
+  CfdAeroLoads(const FlowCaseOptions& options, double t0_s, const InflowState& inflow);
+  // The boundary conditions refer to this object: it stays where it was built.
+  CfdAeroLoads(const CfdAeroLoads&) = delete;
+  CfdAeroLoads& operator=(const CfdAeroLoads&) = delete;
+
+  std::string name() const override { return "cfd"; }
+  AeroForces Advance(const AeroWindow& window) override;
+  void Accept() override;
+
+  // Drag and lift in newtons after the last Advance.
+  const PanheadForces& forces() const { return forces_; }
+  const FlowSolver& solver() const { return *solver_; }
+  // Flow steps taken and those whose inner iterations stopped short, over every Advance.
+  long steps() const { return steps_; }
+  long steps_not_converged() const { return not_converged_; }
+
+ private:
+  // The window being advanced, read by the boundary conditions at time t.
+  InflowState InflowAt(double t) const;
+  double Fraction(double t) const;
+
+  FlowCaseOptions options_;
+  Mesh mesh_;
+  std::unique_ptr<MeshMotion> motion_;
+  std::unique_ptr<FlowSolver> solver_;
+  FlowSolver::Checkpoint accepted_;
+  AeroWindow window_;
+  PanheadForces forces_;
+  long steps_ = 0, not_converged_ = 0;
+};
+
+}  // namespace panto::flow
