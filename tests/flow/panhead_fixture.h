@@ -44,8 +44,10 @@ inline double PlungeDamping(double body_size, double dt, double* mean_power) {
   o.mesh.panhead.body_size_m = body_size;
   o.mesh.panhead.near_size_m = 4 * body_size;
   o.run.dt_s = dt;
-  o.run.end_time_s = 0.2;
-  o.run.statistics_start_s = 0.1;  // the last two periods
+  // Four periods after eight: the wake takes that long to settle after the impulsive start
+  // (over 0.1-0.2 s its drift made the damping scatter, even change sign on a fine mesh).
+  o.run.end_time_s = 0.6;
+  o.run.statistics_start_s = 0.4;
   o.motion.plunge_body = "strip_support";
   o.motion.amplitude_m = 0.005;
   o.motion.frequency_hz = 20.0;

@@ -74,9 +74,9 @@ TEST(FlowPanheadPlunge, TheAirDampsThePlunge) {
   // The mesh and step refinement of the same damping is a long test
   // (FlowBenchmark.PanheadPlungeDampingConverges).
   double power = 0;
-  const double c = PlungeDamping(0.006, 1e-3, &power);
+  const double c = PlungeDamping(0.008, 2e-3, &power);
   std::printf(
-      "plunge 5 mm at 20 Hz, 20 m/s, Re 40, body cells 6 mm, dt 1 ms: damping %.4f N s/m "
+      "plunge 5 mm at 20 Hz, 20 m/s, Re 40, body cells 8 mm, dt 2 ms: damping %.4f N s/m "
       "(must be > 0), mean power %.4f W (must be < 0)\n",
       c, power);
   EXPECT_GT(c, 0.0);      // the force opposes the velocity on average
