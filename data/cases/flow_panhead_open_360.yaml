@@ -38,7 +38,7 @@ flow:
     end_time_s: 0.1
     # Newton-Krylov: up to three Newton steps of 8 GMRES vectors each, until the unsteady
     # residual falls by 0.03. Fewer inner iterations damp the shedding: two steps of 6 vectors
-    # lower the mean drag by 12 % (docs/verification.md).
+    # lower the mean drag by 6 % (docs/verification.md).
     inner_solver: newton_krylov
     krylov_dimension: 8
     max_inner: 3
