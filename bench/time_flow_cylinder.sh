@@ -3,15 +3,9 @@
 # default mesh (issue 4's target: under 10 minutes on 2 cores), with the benchmark's figures.
 # Usage: bench/time_flow_cylinder.sh [BUILD_DIR] [--set key=value ...]
 set -euo pipefail
-here=$(cd "$(dirname "$0")/.." && pwd)
-build=${1:-$here/build}
-shift || true
-out=$(mktemp -d)
-trap 'rm -rf "$out"' EXIT
-start=$(date +%s.%N)
-"$build/apps/panto" flow "$here/data/cases/flow_cylinder_2d2.yaml" --out "$out/run" --quiet "$@"
-end=$(date +%s.%N)
-python3 - "$out/run/summary.json" "$start" "$end" <<'PY'
+source "$(dirname "$0")/timed_flow_run.sh"
+timed_flow_run flow_cylinder_2d2 "${1:-}" "${@:2}"
+python3 - "$summary" "$start" "$end" <<'PY'
 import json, sys
 j = json.load(open(sys.argv[1]))
 f = j["forces"]["cylinder"]

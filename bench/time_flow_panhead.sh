@@ -4,16 +4,9 @@
 # (issue 5's target: at most 300, so that the paper's 8 s passage takes under 40 minutes).
 # Usage: bench/time_flow_panhead.sh [BUILD_DIR] [--set key=value ...]
 set -euo pipefail
-here=$(cd "$(dirname "$0")/.." && pwd)
-build=${1:-$here/build}
-shift || true
-out=$(mktemp -d)
-trap 'rm -rf "$out"' EXIT
-start=$(date +%s.%N)
-"$build/apps/panto" flow "$here/data/cases/flow_panhead_open_360.yaml" --out "$out/run" --quiet \
-  --set flow.output.fields_every_s=0 "$@"
-end=$(date +%s.%N)
-python3 - "$out/run/summary.json" "$start" "$end" <<'PY'
+source "$(dirname "$0")/timed_flow_run.sh"
+timed_flow_run flow_panhead_open_360 "${1:-}" --set flow.output.fields_every_s=0 "${@:2}"
+python3 - "$summary" "$start" "$end" <<'PY'
 import json, sys
 j = json.load(open(sys.argv[1]))
 wall = float(sys.argv[3]) - float(sys.argv[2])
