@@ -36,7 +36,7 @@ struct CylinderChannelOptions {
   double ring_thickness_m = 0.03;  // radial thickness of the quadrilateral ring
   double layer_growth = 1.12;      // ratio of successive layer thicknesses, >= 1
   double wake_size_m = 0.0075;     // triangle size from the cylinder to wake_length_m behind it
-  double wake_length_m = 0.6;      // length of the refined wake region behind the centre
+  double wake_length_m = 1.0;      // length of the refined wake region behind the centre
   double far_size_m = 0.02;        // triangle size elsewhere
 };
 
