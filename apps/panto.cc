@@ -3,6 +3,7 @@
 //
 // Exit codes: 0 success; 1 a numerical failure (reported in the run's summary); 2 bad input
 // (a one-line message names the key or file and what is wrong).
+#include <algorithm>
 #include <cstdio>
 #include <filesystem>
 #include <iostream>
@@ -14,7 +15,9 @@
 #include "panto/core/error.h"
 #include "panto/core/keys.h"
 #include "panto/coupling/case.h"
+#include "panto/coupling/coupled_run.h"
 #include "panto/coupling/run.h"
+#include "panto/coupling/verification.h"
 #include "panto/flow/flow_case.h"
 
 namespace {
@@ -46,11 +49,42 @@ panto::Case LoadAndAnnounce(const char* command, const std::string& case_path,
 }
 
 int Run(const std::string& case_path, const std::vector<std::string>& overrides,
-        std::string out_dir, bool quiet) {
-  const panto::Case c = LoadAndAnnounce("run", case_path, overrides, "", quiet, &out_dir);
-  const panto::RunResult r = panto::RunCase(c, out_dir, /*progress=*/!quiet);
+        std::string out_dir, bool quiet, const std::string& resume_dir) {
+  panto::Case c;
+  if (!resume_dir.empty()) {
+    // The case and overrides the checkpoint was written for, as they were.
+    PANTO_CHECK(case_path.empty() && overrides.empty(),
+                "--resume takes the case and overrides from the checkpoint: give neither");
+    const panto::CheckpointCase saved = panto::ReadCheckpointCase(resume_dir);
+    const bool built_in = saved.source.find("(built in)") != std::string::npos;
+    out_dir = resume_dir;
+    c = LoadAndAnnounce("run", built_in ? "" : saved.source, saved.overrides, "", quiet, &out_dir);
+    PANTO_CHECK(c.text == saved.text, resume_dir, "/checkpoint.h5: the case file ", saved.source,
+                " has changed since the checkpoint was written");
+    if (!quiet) std::printf("resuming from t = %.6g s\n", saved.time_s);
+  } else {
+    c = LoadAndAnnounce("run", case_path, overrides, "", quiet, &out_dir);
+  }
+  const panto::RunResult r =
+      panto::RunCase(c, out_dir, /*progress=*/!quiet, /*resume=*/!resume_dir.empty());
   const auto& j = r.summary;
   std::printf("%s\n", r.passage.BriefReport().c_str());
+  if (j.contains("coupling") && j["coupling"].contains("windows_at_cap")) {
+    const auto& k = j["coupling"];
+    std::printf(
+        "coupling %s (%s): %ld windows, %.2f iterations per window (max %d), %ld at the "
+        "cap of %d, %ld flow steps on %d cells\n",
+        k["mode"].get<std::string>().c_str(), k["acceleration"].get<std::string>().c_str(),
+        k["windows"].get<long>(), k["mean_iterations"].get<double>(),
+        k["max_iterations"].get<int>(), k["windows_at_cap"].get<long>(),
+        k["max_iterations_allowed"].get<int>(), k["flow_steps"].get<long>(),
+        k["flow_cells"].get<int>());
+    if (k["windows_at_cap"].get<long>() > 0)
+      std::fprintf(stderr,
+                   "panto: warning: %ld coupling windows reached the iteration cap "
+                   "(largest residual %.3g); summary.json lists them\n",
+                   k["windows_at_cap"].get<long>(), k["max_residual_at_cap"].get<double>());
+  }
   if (j.contains("signals")) {
     const auto& s = j["signals"];
     PrintStatisticsLine(s, "contact_force", "N");
@@ -227,6 +261,58 @@ int Keys(bool markdown) {
 
 }  // namespace
 
+// `panto verify`: the verification ladder, as a table and DIR/verify.json.
+int Verify(const std::vector<std::string>& names, std::string out_dir, bool list) {
+  const auto& checks = panto::VerificationChecks();
+  if (list) {
+    for (const auto& c : checks) std::printf("%-36s %s\n", c.name.c_str(), c.description.c_str());
+    return 0;
+  }
+  std::vector<const panto::VerificationCheck*> chosen;
+  for (const std::string& name : names) {
+    const auto it =
+        std::find_if(checks.begin(), checks.end(), [&](const auto& c) { return c.name == name; });
+    PANTO_CHECK(it != checks.end(), "panto verify: no check named '", name,
+                "' (panto verify --list names them)");
+    chosen.push_back(&*it);
+  }
+  if (chosen.empty())
+    for (const auto& c : checks) chosen.push_back(&c);
+  if (out_dir.empty()) out_dir = "out/verify";
+  panto::OpenRunDirectory(out_dir);
+  std::printf("%-36s %14s %14s %12s %-9s %s\n", "check", "measured", "expected", "tolerance", "",
+              "pass");
+  nlohmann::json all = nlohmann::json::array();
+  bool every = true;
+  for (const auto* check : chosen) {
+    panto::CheckResult r;
+    try {
+      r = panto::RunVerificationCheck(*check);
+    } catch (const panto::Error& e) {
+      r.name = check->name;
+      r.detail = std::string("could not run: ") + e.what();
+      r.pass = false;
+    }
+    every = every && r.pass;
+    std::printf("%-36s %14.6g %14.6g %12.3g %-9s %s\n", r.name.c_str(), r.measured, r.expected,
+                r.tolerance, r.comparison.c_str(), r.pass ? "pass" : "FAIL");
+    std::printf("    %s%s%s\n", r.detail.c_str(), r.unit.empty() ? "" : "; unit: ", r.unit.c_str());
+    std::fflush(stdout);
+    all.push_back({{"name", r.name},
+                   {"measured", r.measured},
+                   {"expected", r.expected},
+                   {"tolerance", r.tolerance},
+                   {"comparison", r.comparison},
+                   {"unit", r.unit},
+                   {"detail", r.detail},
+                   {"pass", r.pass}});
+  }
+  panto::WriteJsonAtomic((std::filesystem::path(out_dir) / "verify.json").string(), all);
+  std::printf("%s: %zu checks, wrote %s/verify.json\n", every ? "all pass" : "FAILURES",
+              chosen.size(), out_dir.c_str());
+  return every ? 0 : kExitFailure;
+}
+
 int main(int argc, char** argv) {
   CLI::App app{
       "panto: pantograph-catenary dynamics of a high-speed train, in the open air and "
@@ -244,6 +330,10 @@ int main(int argc, char** argv) {
   run->add_option("--out,-o", out_dir, "Run directory (default: out/<case name>)");
   run->add_option("--set,-s", overrides, "Override a key: --set run.speed_mps=116.67")->take_all();
   run->add_flag("--quiet,-q", quiet, "Print only the brief report");
+  std::string resume_dir;
+  run->add_option("--resume", resume_dir,
+                  "Continue a coupled (aero_model: cfd) run from DIR/checkpoint.h5")
+      ->check(CLI::ExistingDirectory);
 
   auto* track = app.add_subcommand(
       "track", "Synthesise the track irregularity and the car body's roof motion alone");
@@ -275,6 +365,14 @@ int main(int argc, char** argv) {
   validate->add_option("--set,-s", overrides, "Override a key")->take_all();
   validate->add_flag("--quiet,-q", quiet, "Print only the verdict");
 
+  auto* verify =
+      app.add_subcommand("verify", "Run the verification ladder (checks with known answers)");
+  std::vector<std::string> check_names;
+  bool list_checks = false;
+  verify->add_option("checks", check_names, "Checks to run (default: all)");
+  verify->add_option("--out,-o", out_dir, "Where verify.json goes (default: out/verify)");
+  verify->add_flag("--list", list_checks, "Name the checks and stop");
+
   auto* keys = app.add_subcommand("keys", "List every case-file key with unit, default and range");
   keys->add_flag("--markdown", markdown, "Print the reference page (docs/case_reference.md)");
 
@@ -292,11 +390,12 @@ int main(int argc, char** argv) {
   }
 
   try {
-    if (run->parsed()) return Run(case_path, overrides, out_dir, quiet);
+    if (run->parsed()) return Run(case_path, overrides, out_dir, quiet, resume_dir);
     if (track->parsed()) return Track(case_path, overrides, out_dir, quiet);
     if (tunnel->parsed()) return Tunnel(case_path, overrides, out_dir, quiet);
     if (flow->parsed()) return Flow(case_path, overrides, out_dir, quiet);
     if (validate->parsed()) return Validate(case_path, overrides, quiet);
+    if (verify->parsed()) return Verify(check_names, out_dir, list_checks);
     if (keys->parsed()) return Keys(markdown);
   } catch (const panto::Error& e) {
     std::fprintf(stderr, "panto: error: %s\n", e.what());

@@ -19,6 +19,7 @@ add_library(panto_core
   src/interpolation.cc
   src/cvode.cc
   src/progress.cc
+  src/snapshots.cc
   src/plot.cc
   "${embedded_cc}")
 add_library(panto::core ALIAS panto_core)

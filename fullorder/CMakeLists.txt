@@ -14,6 +14,10 @@ add_library(panto_fullorder
   vehicle/src/track_irregularity.cc
   vehicle/src/vertical_vehicle.cc
   vehicle/src/carbody.cc
+  coupling/src/acceleration.cc
+  coupling/src/coupling_driver.cc
+  coupling/src/coupled_run.cc
+  coupling/src/verification.cc
   coupling/src/case.cc
   coupling/src/passage.cc
   coupling/src/run.cc
@@ -38,4 +42,5 @@ target_include_directories(panto_fullorder PUBLIC $<INSTALL_INTERFACE:${CMAKE_IN
 target_link_libraries(panto_fullorder PUBLIC panto::core OpenMP::OpenMP_CXX
                       PRIVATE $<BUILD_INTERFACE:panto_warnings> PkgConfig::FFTW3
                               $<BUILD_INTERFACE:panto_gmsh> ${GMSH_LIBRARY})
+target_compile_definitions(panto_fullorder PRIVATE PANTO_VERSION="${PROJECT_VERSION}")
 install(TARGETS panto_fullorder EXPORT pantoTargets)

@@ -310,6 +310,16 @@ std::string ReadHdf5String(const std::string& path, const std::string& dataset) 
   }
 }
 
+bool Hdf5HasDataset(const std::string& path, const std::string& dataset) {
+  H5::Exception::dontPrint();
+  try {
+    H5::H5File file(path, H5F_ACC_RDONLY);
+    return file.nameExists(dataset);
+  } catch (const H5::Exception&) {
+    return false;
+  }
+}
+
 double ReadHdf5AttributeReal(const std::string& path, const std::string& object,
                              const std::string& name) {
   H5::Exception::dontPrint();

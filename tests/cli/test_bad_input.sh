@@ -168,5 +168,17 @@ expect_bad panhead_tunnel_case_open_air "has run.inflow = open_air, not tunnel" 
   --set "flow.inflow.tunnel_case=$src/data/cases/open_air_360_no_wind.yaml"
 expect_bad panhead_tunnel_past_end "runs past the end of the passage" flow "$tunnel_fed" --set flow.inflow.time_offset_s=7.99
 
+# The coupled full-order run (aero_model: cfd), --resume and verify.
+coupled="$src/data/cases/coupled_open_360.yaml"
+expect_bad coupled_tolerance "coupling.tolerance" run "$coupled" --set coupling.tolerance=2
+expect_bad coupled_acceleration "coupling.acceleration" run "$coupled" --set coupling.acceleration=newton
+expect_bad coupled_flow_case_missing "coupling.flow_case: " run "$coupled" --set coupling.flow_case=no_such_flow.yaml
+expect_bad coupled_window_below_flow_step "shorter than the flow step" run "$coupled" --set coupling.window_s=5e-5
+expect_bad coupled_explicit_flow "bdf2_dual_time" run "$coupled" --set "coupling.flow_overrides=[flow.time.scheme=rk3]"
+mkdir -p "$work/no_checkpoint"
+expect_bad resume_without_checkpoint "no checkpoint.h5 there" run --resume "$work/no_checkpoint"
+expect_bad resume_with_case "--resume takes the case and overrides from the checkpoint" run "$coupled" --resume "$work/no_checkpoint"
+expect_bad verify_unknown_check "no check named 'no_such_check'" verify no_such_check --out "$work/verify"
+
 echo "$passes passed, $failures failed"
 [ "$failures" -eq 0 ]

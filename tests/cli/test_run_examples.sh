@@ -16,7 +16,8 @@ check_dir() {
   for f in summary.json timeseries.csv psd.csv phase.csv case.yaml; do
     [ -s "$dir/$f" ] || problems+=" missing $f"
   done
-  if command -v gnuplot >/dev/null 2>&1; then
+  # A third argument `none`: the run was asked for no figures.
+  if command -v gnuplot >/dev/null 2>&1 && [ "${3:-figures}" = figures ]; then
     for f in contact_force.png strip_displacement.png strip_acceleration.png psd.png phase.png; do
       [ -s "$dir/$f" ] || problems+=" missing $f"
     done
@@ -35,8 +36,16 @@ check_dir() {
 for case_file in "$src"/data/cases/*.yaml; do
   name=$(basename "$case_file" .yaml)
   grep -q '^flow:' "$case_file" && continue  # flow cases: below
-  if "$panto" validate "$case_file" --quiet >/dev/null && "$panto" run "$case_file" --quiet --out "$work/$name" >"$work/$name.log" 2>&1; then
-    check_dir "$name" "$work/$name"
+  # Coupled full-order cases (aero_model: cfd): 10 ms on a coarse panhead mesh, without figures
+  # (the other cases draw them; 10 ms is too short a record for a spectrum worth plotting).
+  short=()
+  grep -q 'aero_model: cfd' "$case_file" && short=(--set run.distance_m=1 --set run.stats_skip_m=0 --set output.psd_segment_s=0.004 --set output.figures=false
+      --set coupling.warmup_s=0.002 --set "coupling.flow_overrides=[flow.mesh.panhead.near_size_m=0.05, flow.mesh.panhead.far_size_m=0.4, flow.mesh.panhead.body_size_m=0.012]")
+  if "$panto" validate "$case_file" --quiet >/dev/null && "$panto" run "$case_file" --quiet --out "$work/$name" "${short[@]}" >"$work/$name.log" 2>&1; then
+    check_dir "$name" "$work/$name" "$([ ${#short[@]} -gt 0 ] && echo none || echo figures)"
+    if [ ${#short[@]} -gt 0 ] && [ ! -s "$work/$name/snapshots.h5" ]; then
+      echo "FAIL $name: no snapshots.h5"; failures=$((failures + 1))
+    fi
   else
     echo "FAIL $name: panto exited non-zero"
     cat "$work/$name.log"

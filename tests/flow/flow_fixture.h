@@ -64,13 +64,7 @@ inline FlowOptions NonDimensional(double viscosity) {
 // Largest deviation of the conservative state from u_inf over the cells, relative to the
 // density, the momentum's magnitude (both components) and the energy of u_inf.
 inline double MaxDeviation(const FlowSolver& s, const State& u_inf) {
-  const double momentum = std::hypot(u_inf[1], u_inf[2]);
-  const State scale(u_inf[0], momentum, momentum, u_inf[3]);
-  double worst = 0;
-  for (int c = 0; c < s.mesh().num_cells(); ++c)
-    worst = std::max(
-        worst, ((s.conservative().col(c) - u_inf).cwiseQuotient(scale)).cwiseAbs().maxCoeff());
-  return worst;
+  return MaxFreeStreamDeviation(s, u_inf);
 }
 
 inline BoundaryCondition Condition(const std::string& group, BoundaryKind kind,

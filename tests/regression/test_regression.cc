@@ -63,10 +63,12 @@ INSTANTIATE_TEST_SUITE_P(Cases, Regression, ::testing::ValuesIn(CasesWithAnswers
                          [](const auto& param_info) { return param_info.param; });
 
 // Flow cases (panto flow) are checked against their published benchmark instead, by the
-// long-labelled tests of tests/flow/test_flow_benchmarks.cc.
+// long-labelled tests of tests/flow/test_flow_benchmarks.cc; coupled full-order cases
+// (aero_model: cfd, an hour each) by tests/coupling/ and `panto verify` on short versions.
 TEST(Regression, EveryExampleCaseHasAnAnswerFile) {
   for (const auto& e : fs::directory_iterator(kSource + "/data/cases")) {
     if (flow::IsFlowCaseFile(e.path().string())) continue;
+    if (LoadCase(e.path().string(), {}).options.run.aero_model == AeroModelKind::kCfd) continue;
     EXPECT_TRUE(
         fs::exists(kSource + "/tests/regression/answers/" + e.path().stem().string() + ".json"))
         << e.path();

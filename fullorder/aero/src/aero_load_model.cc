@@ -18,7 +18,8 @@ const EnumNames<AeroBody>& AeroBodyNames() {
 const EnumNames<AeroModelKind>& AeroModelNames() {
   static const EnumNames<AeroModelKind> names = {{AeroModelKind::kNone, "none"},
                                                  {AeroModelKind::kPrescribed, "prescribed"},
-                                                 {AeroModelKind::kQuasiSteady, "quasi_steady"}};
+                                                 {AeroModelKind::kQuasiSteady, "quasi_steady"},
+                                                 {AeroModelKind::kCfd, "cfd"}};
   return names;
 }
 
@@ -93,8 +94,10 @@ std::unique_ptr<AeroLoadModel> MakeAeroLoadModel(AeroModelKind kind, const AeroO
     case AeroModelKind::kPrescribed:
       return std::make_unique<PrescribedAeroLoads>(options.prescribed_file, t_begin_s, t_end_s,
                                                    x_begin_m, x_end_m);
+    case AeroModelKind::kCfd:
+      break;  // windowed: the coupling driver runs it (coupling/coupled_run.h)
   }
-  PANTO_ASSERT(false, "unknown aero model");
+  PANTO_ASSERT(false, "no instantaneous load model for ", NameOf(AeroModelNames(), kind));
   return nullptr;
 }
 

@@ -27,8 +27,10 @@ void BindRunKeys(KeySchema& schema, RunOptions* o) {
               "sampling interval of timeseries.csv, statistics and spectra");
   schema.Real("run.stats_skip_m", &o->stats_skip_m, "m", Range::NonNegative(),
               "leading stretch left out of statistics and spectra (start-up transient)");
-  schema.Choice("run.aero_model", &o->aero_model, AeroModelNames(),
-                "aerodynamic loads: none, prescribed (from aero.prescribed_file), quasi_steady");
+  schema.Choice(
+      "run.aero_model", &o->aero_model, AeroModelNames(),
+      "aerodynamic loads: none, prescribed (from aero.prescribed_file), quasi_steady, cfd "
+      "(the panhead's flow, coupled window by window: the coupling section)");
   schema.Choice("run.inflow", &o->inflow, InflowNames(),
                 "air at the pantograph: open_air (still air met at train speed) or tunnel (the "
                 "1D train-tunnel flow of the tunnel and train sections)");
@@ -40,6 +42,40 @@ void BindRunKeys(KeySchema& schema, RunOptions* o) {
               "CVODE absolute tolerance on positions and velocities");
   schema.Real("run.max_step_s", &o->integrator.max_step_s, "s", Range::NonNegative(),
               "largest CVODE step (0: no limit)");
+}
+
+void BindCouplingKeys(KeySchema& schema, CouplingCaseOptions* o) {
+  schema.Section("coupling",
+                 "The full-order coupling of run.aero_model = cfd: the panhead's flow and the "
+                 "pantograph advanced together window by window.");
+  schema.Choice("coupling.mode", &o->driver.mode, CouplingModeNames(),
+                "tight (iterate each window to the tolerance) or loose (one pass, lagged forces)");
+  schema.Real("coupling.window_s", &o->driver.window_s, "s", Range::Positive(),
+              "coupling window (cut into flow steps of at most the flow case's flow.time.dt_s)");
+  schema.Real("coupling.tolerance", &o->driver.tolerance, "", Range{0.0, 1.0, true, true},
+              "tight: relative interface residual of the motion that ends a window's iterations");
+  schema.Integer("coupling.max_iterations", &o->driver.max_iterations, Range::AtLeast(1),
+                 "tight: iteration cap per window (windows that reach it are counted)");
+  schema.Choice("coupling.acceleration", &o->driver.acceleration.kind, AccelerationNames(),
+                "tight: constant (relaxation), aitken or iqn_ils (interface quasi-Newton)");
+  schema.Real("coupling.relaxation", &o->driver.acceleration.relaxation, "",
+              Range{0.0, 1.0, true, false},
+              "constant: the relaxation factor; aitken, iqn_ils: the first step's");
+  schema.Integer("coupling.reuse_windows", &o->driver.acceleration.reuse_windows, Range::AtLeast(0),
+                 "iqn_ils: earlier windows whose columns are reused");
+  schema.Real("coupling.filter", &o->driver.acceleration.filter, "", Range::ClosedOpen(0.0, 1.0),
+              "iqn_ils: columns whose independent part is below this fraction are dropped");
+  schema.Path("coupling.flow_case", &o->flow_case,
+              "flow case (panto flow file with a panhead mesh): mesh, numerics, boundaries and "
+              "flow step of the coupled flow");
+  schema.StringList("coupling.flow_overrides", &o->flow_overrides,
+                    "key=value overrides applied to the flow case (as panto flow --set)");
+  schema.Real("coupling.warmup_s", &o->warmup_s, "s", Range::NonNegative(),
+              "flow alone with the bodies fixed before t = 0, past the impulsive start");
+  schema.Integer("coupling.checkpoint_every", &o->checkpoint_every, Range::AtLeast(0),
+                 "windows between checkpoints in checkpoint.h5 (0: none)");
+  schema.Integer("coupling.fields_every", &o->fields_every, Range::AtLeast(0),
+                 "windows between flow fields stored in snapshots.h5 (0: none)");
 }
 
 void BindOutputKeys(KeySchema& schema, OutputOptions* o) {
@@ -61,6 +97,7 @@ void BindKeys(KeySchema& schema, CaseOptions* o) {
   BindKeys(schema, &o->catenary);
   BindKeys(schema, &o->carbody);
   BindKeys(schema, &o->aero);
+  BindCouplingKeys(schema, &o->coupling);
   BindOutputKeys(schema, &o->output);
 }
 
@@ -74,6 +111,18 @@ bool CaseOptions::IsValid(std::string* error) const {
              ": must be at most a quarter of the run's duration (" + FormatReal(run.duration_s()) +
              " s)";
     return false;
+  }
+  if (run.aero_model == AeroModelKind::kCfd) {
+    if (!coupling.driver.IsValid(error)) return false;
+    if (coupling.flow_case.empty()) {
+      *error = "coupling.flow_case is empty: run.aero_model = cfd needs a flow case";
+      return false;
+    }
+    if (coupling.driver.window_s > run.duration_s()) {
+      *error = "coupling.window_s = " + FormatReal(coupling.driver.window_s) +
+               ": longer than the run (" + FormatReal(run.duration_s()) + " s)";
+      return false;
+    }
   }
   if (run.stats_skip_m >= run.distance_m) {
     *error = "run.stats_skip_m = " + FormatReal(run.stats_skip_m) +

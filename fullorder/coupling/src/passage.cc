@@ -100,56 +100,31 @@ std::string PassageSummary::BriefReport() const {
   return buffer;
 }
 
-PassageSummary SimulatePassage(const PassageModels& models, const PassageOptions& options,
-                               PassageSeries* series) {
-  PANTO_ASSERT(models.pantograph && models.aero && models.base && models.inflow);
-  PANTO_ASSERT(options.speed_mps > 0.0 && options.duration_s > 0.0 && options.output_dt_s > 0.0);
-  const auto wall_start = std::chrono::steady_clock::now();
+struct PassageIntegrator::Impl {
+  Impl(const PassageModels& m, const PassageOptions& o, PassageSeries* s)
+      : models(m), options(o), ode(models, options), series(*s), cvode(&ode, o.integrator) {}
+
+  PassageModels models;
+  PassageOptions options;
+  PassageOde ode;
+  PassageSeries& series;
+  Cvode cvode;
   PassageSummary summary;
-  PassageOde ode(models, options);
-  const int size = models.pantograph->state_size();
+  std::vector<double> ydot;
+  std::vector<double> jumps;  // where the inflow jumps
+  size_t samples = 0;         // on the output grid over the whole passage
+  double t = 0, t_end = 0, t_kink = 0, kink_tolerance_s = 0;
+  std::chrono::steady_clock::duration wall{};
 
-  // Initial state: static equilibrium at t = 0 unless given.
-  std::vector<double> y0(size, 0.0);
-  if (!options.initial_state.empty()) {
-    PANTO_ASSERT(static_cast<int>(options.initial_state.size()) == size);
-    y0 = options.initial_state;
-  } else {
-    const double x0 = options.start_position_m;
-    const double k = models.catenary ? models.catenary->Stiffness(x0) : 0.0;
-    const double w0 = models.catenary ? models.catenary->Unevenness(x0) : 0.0;
-    const RoofMotion roof = models.base->At(0.0, x0);
-    const InflowState inflow = models.inflow->InflowAt(0.0);
-    const AeroForces aero = models.aero->Evaluate(0.0, x0, AeroKinematics{}, inflow);
-    y0 = models.pantograph->StaticState(k, w0, aero, roof, inflow);
-  }
-  if (models.catenary) {
-    const double r0 =
-        models.pantograph->StripHeight(y0.data(), models.base->At(0.0, options.start_position_m)) -
-        models.catenary->Unevenness(options.start_position_m);
-    ode.mode = Catenary::ModeOf(r0, models.catenary->DampingThreshold());
-    summary.initially_in_contact = ode.mode.in_contact;
+  double SampleTime(size_t i) const {
+    return i == samples - 1 ? t_end : static_cast<double>(i) * options.output_dt_s;
   }
 
-  // Output buffers, allocated once.
-  const auto samples =
-      static_cast<size_t>(std::floor(options.duration_s / options.output_dt_s + 1e-9)) + 1;
-  PassageSeries& s = *series;
-  s = PassageSeries{};
-  s.state_size = size;
-  for (auto* v :
-       {&s.time_s, &s.position_m, &s.contact_force_n, &s.in_contact, &s.strip_displacement_m,
-        &s.strip_velocity_mps, &s.strip_acceleration_mps2, &s.lift_panhead_n, &s.u_rel_mps, &s.p_pa,
-        &s.rho_kgm3, &s.roof_displacement_m, &s.roof_velocity_mps})
-    v->reserve(samples);
-  for (auto& v : s.lift_n) v.reserve(samples);
-  s.state.reserve(samples * size);
-  std::vector<double> ydot(size);
-
-  auto record = [&](double t, const double* y) {
+  void Record(double t_now, const double* y) {
     PassageOde::Point p;
-    ode.Derivative(t, y, ydot.data(), &p);
-    s.time_s.push_back(t);
+    ode.Derivative(t_now, y, ydot.data(), &p);
+    PassageSeries& s = series;
+    s.time_s.push_back(t_now);
     s.position_m.push_back(p.x);
     s.contact_force_n.push_back(p.contact_force);
     s.in_contact.push_back(models.catenary && ode.mode.in_contact ? 1.0 : 0.0);
@@ -164,19 +139,22 @@ PassageSummary SimulatePassage(const PassageModels& models, const PassageOptions
     s.rho_kgm3.push_back(p.inflow.rho_kgm3);
     s.roof_displacement_m.push_back(p.roof.z_m);
     s.roof_velocity_mps.push_back(p.roof.w_mps);
-    s.state.insert(s.state.end(), y, y + size);
-  };
+    s.state.insert(s.state.end(), y, y + ode.size());
+  }
 
-  Cvode cvode(&ode, options.integrator);
-  cvode.Restart(0.0, y0.data());
-  double t = 0.0;
-  record(t, y0.data());
-  const double t_end = static_cast<double>(samples - 1) * options.output_dt_s;
-  // Kinks closer than this to the current time are taken as passed (round-off in x = x0 + v t).
-  const double kink_tolerance_s = 1e-12 * std::max(1.0, t_end);
-  // Where the forcing has a kink or a jump: the catenary's |sin| kinks, and the inflow's jumps.
-  const std::vector<double> jumps = models.inflow->JumpTimes();
-  auto next_kink_time = [&](double t_now) {
+  void Truncate(size_t n) {
+    PassageSeries& s = series;
+    for (auto* v :
+         {&s.time_s, &s.position_m, &s.contact_force_n, &s.in_contact, &s.strip_displacement_m,
+          &s.strip_velocity_mps, &s.strip_acceleration_mps2, &s.lift_panhead_n, &s.u_rel_mps,
+          &s.p_pa, &s.rho_kgm3, &s.roof_displacement_m, &s.roof_velocity_mps})
+      v->resize(n);
+    for (auto& v : s.lift_n) v.resize(n);
+    s.state.resize(n * static_cast<size_t>(s.state_size));
+  }
+
+  // Where the forcing has a kink or a jump next: the catenary's |sin| kinks, the inflow's jumps.
+  double NextKinkTime(double t_now) const {
     double next = std::numeric_limits<double>::infinity();
     if (models.catenary) {
       const double x_kink = models.catenary->NextKink(ode.Position(t_now) + 1e-9);
@@ -188,19 +166,17 @@ PassageSummary SimulatePassage(const PassageModels& models, const PassageOptions
         break;
       }
     return next;
-  };
-  double t_kink = next_kink_time(t);
-  Progress progress("panto run", t_end);
+  }
 
-  for (size_t i = 1; i < samples && summary.ok(); ++i) {
-    const double t_out = i == samples - 1 ? t_end : static_cast<double>(i) * options.output_dt_s;
-    while (t < t_out - kink_tolerance_s) {
+  // Integrates to `t_target` without recording; false on failure.
+  bool IntegrateTo(double t_target) {
+    while (t < t_target - kink_tolerance_s) {
       const double t_stop = std::min(t_kink, t_end);
-      const auto result = cvode.Advance(std::min(t_out, t_stop), t_stop);
+      const auto result = cvode.Advance(std::min(t_target, t_stop), t_stop);
       if (result.status == Cvode::Status::kFailure) {
         summary.termination = PassageSummary::Termination::kFailure;
         summary.message = result.message;
-        break;
+        return false;
       }
       t = result.t;
       if (result.status == Cvode::Status::kRoot) {
@@ -223,24 +199,172 @@ PassageSummary SimulatePassage(const PassageModels& models, const PassageOptions
       } else if (t >= t_stop - kink_tolerance_s && t_stop == t_kink) {
         ++summary.kink_restarts;
         cvode.Restart(t, cvode.state());
-        t_kink = next_kink_time(t);
+        t_kink = NextKinkTime(t);
       }
     }
-    if (!summary.ok()) break;
-    record(t_out, cvode.state());
+    return true;
+  }
+};
+
+PassageIntegrator::PassageIntegrator(const PassageModels& models, const PassageOptions& options,
+                                     PassageSeries* series)
+    : impl_(std::make_unique<Impl>(models, options, series)) {
+  PANTO_ASSERT(models.pantograph && models.aero && models.base && models.inflow);
+  PANTO_ASSERT(options.speed_mps > 0.0 && options.duration_s > 0.0 && options.output_dt_s > 0.0);
+  const auto wall_start = std::chrono::steady_clock::now();
+  Impl& m = *impl_;
+  const int size = models.pantograph->state_size();
+
+  // Initial state: static equilibrium at t = 0 unless given.
+  std::vector<double> y0(size, 0.0);
+  if (!options.initial_state.empty()) {
+    PANTO_ASSERT(static_cast<int>(options.initial_state.size()) == size);
+    y0 = options.initial_state;
+  } else {
+    const double x0 = options.start_position_m;
+    const double k = models.catenary ? models.catenary->Stiffness(x0) : 0.0;
+    const double w0 = models.catenary ? models.catenary->Unevenness(x0) : 0.0;
+    const RoofMotion roof = models.base->At(0.0, x0);
+    const InflowState inflow = models.inflow->InflowAt(0.0);
+    const AeroForces aero = models.aero->Evaluate(0.0, x0, AeroKinematics{}, inflow);
+    y0 = models.pantograph->StaticState(k, w0, aero, roof, inflow);
+  }
+  if (models.catenary) {
+    const double r0 =
+        models.pantograph->StripHeight(y0.data(), models.base->At(0.0, options.start_position_m)) -
+        models.catenary->Unevenness(options.start_position_m);
+    m.ode.mode = Catenary::ModeOf(r0, models.catenary->DampingThreshold());
+    m.summary.initially_in_contact = m.ode.mode.in_contact;
+  }
+
+  // Output buffers, allocated once.
+  m.samples = static_cast<size_t>(std::floor(options.duration_s / options.output_dt_s + 1e-9)) + 1;
+  PassageSeries& s = *series;
+  s = PassageSeries{};
+  s.state_size = size;
+  for (auto* v :
+       {&s.time_s, &s.position_m, &s.contact_force_n, &s.in_contact, &s.strip_displacement_m,
+        &s.strip_velocity_mps, &s.strip_acceleration_mps2, &s.lift_panhead_n, &s.u_rel_mps, &s.p_pa,
+        &s.rho_kgm3, &s.roof_displacement_m, &s.roof_velocity_mps})
+    v->reserve(m.samples);
+  for (auto& v : s.lift_n) v.reserve(m.samples);
+  s.state.reserve(m.samples * size);
+  m.ydot.resize(size);
+
+  m.cvode.Restart(0.0, y0.data());
+  m.Record(0.0, y0.data());
+  if (models.catenary) m.summary.initial_contact_force_n = s.contact_force_n.front();
+  m.t_end = static_cast<double>(m.samples - 1) * options.output_dt_s;
+  // Kinks closer than this to the current time are taken as passed (round-off in x = x0 + v t).
+  m.kink_tolerance_s = 1e-12 * std::max(1.0, m.t_end);
+  m.jumps = models.inflow->JumpTimes();
+  m.t_kink = m.NextKinkTime(0.0);
+  m.wall += std::chrono::steady_clock::now() - wall_start;
+}
+
+PassageIntegrator::~PassageIntegrator() = default;
+
+double PassageIntegrator::time() const { return impl_->t; }
+double PassageIntegrator::end_time() const { return impl_->t_end; }
+
+std::vector<double> PassageIntegrator::state() const {
+  return {impl_->cvode.state(), impl_->cvode.state() + impl_->ode.size()};
+}
+
+AeroKinematics PassageIntegrator::Kinematics() const {
+  const Impl& m = *impl_;
+  const RoofMotion roof = m.models.base->At(m.t, m.ode.Position(m.t));
+  return m.models.pantograph->AeroKinematicsOf(m.cvode.state(), roof);
+}
+
+bool PassageIntegrator::AdvanceTo(double t_target) {
+  const auto wall_start = std::chrono::steady_clock::now();
+  Impl& m = *impl_;
+  PANTO_ASSERT(t_target <= m.t_end + m.kink_tolerance_s);
+  t_target = std::min(t_target, m.t_end);
+  bool ok = m.summary.ok();
+  // The samples on the output grid up to t_target, each recorded as it is reached.
+  for (size_t i = m.series.size(); ok && i < m.samples; ++i) {
+    const double t_out = m.SampleTime(i);
+    if (t_out > t_target + m.kink_tolerance_s) break;
+    ok = m.IntegrateTo(t_out);
+    if (ok) m.Record(t_out, m.cvode.state());
+  }
+  if (ok) ok = m.IntegrateTo(t_target);
+  m.wall += std::chrono::steady_clock::now() - wall_start;
+  return ok;
+}
+
+PassageIntegrator::Checkpoint PassageIntegrator::Save() const {
+  const Impl& m = *impl_;
+  Checkpoint c;
+  c.t_s = m.t;
+  c.y.assign(m.cvode.state(), m.cvode.state() + m.ode.size());
+  c.in_contact = m.ode.mode.in_contact;
+  c.damped = m.ode.mode.damped;
+  c.t_kink_s = m.t_kink;
+  c.samples = m.series.size();
+  c.events = m.summary.events.size();
+  c.contact_losses = m.summary.contact_losses;
+  c.contact_regains = m.summary.contact_regains;
+  c.damping_switches = m.summary.damping_switches;
+  c.kink_restarts = m.summary.kink_restarts;
+  return c;
+}
+
+void PassageIntegrator::Restore(const Checkpoint& c) {
+  Impl& m = *impl_;
+  PANTO_CHECK(static_cast<int>(c.y.size()) == m.ode.size(), "passage checkpoint: state of size ",
+              c.y.size(), ", the pantograph has ", m.ode.size());
+  PANTO_CHECK(c.samples >= 1 && c.samples <= m.series.size(), "passage checkpoint: ", c.samples,
+              " samples, the series holds ", m.series.size());
+  m.t = c.t_s;
+  m.ode.mode.in_contact = c.in_contact;
+  m.ode.mode.damped = c.damped;
+  m.t_kink = c.t_kink_s;
+  m.Truncate(c.samples);
+  if (c.events < m.summary.events.size()) m.summary.events.resize(c.events);
+  m.summary.contact_losses = c.contact_losses;
+  m.summary.contact_regains = c.contact_regains;
+  m.summary.damping_switches = c.damping_switches;
+  m.summary.kink_restarts = c.kink_restarts;
+  m.summary.termination = PassageSummary::Termination::kSuccess;
+  m.summary.message.clear();
+  m.cvode.Restart(c.t_s, c.y.data());
+}
+
+void PassageIntegrator::SetEvents(std::vector<ContactEvent> events) {
+  impl_->summary.events = std::move(events);
+}
+
+PassageSummary PassageIntegrator::Summary() const {
+  PassageSummary s = impl_->summary;
+  s.integrator = impl_->cvode.counters();
+  s.wall_time_s = std::chrono::duration<double>(impl_->wall).count();
+  return s;
+}
+
+PassageSummary SimulatePassage(const PassageModels& models, const PassageOptions& options,
+                               PassageSeries* series) {
+  PassageIntegrator integrator(models, options, series);
+  Progress progress("panto run", integrator.end_time());
+  // Sample by sample, so that the progress line moves.
+  const double dt = options.output_dt_s;
+  const double t_end = integrator.end_time();
+  bool ok = true;
+  for (size_t i = 1; ok && series->size() < static_cast<size_t>(std::llround(t_end / dt)) + 1;
+       ++i) {
+    ok = integrator.AdvanceTo(std::min(static_cast<double>(i) * dt, t_end));
     if (options.progress) {
       char detail[96];
-      std::snprintf(detail, sizeof detail, "x = %.1f m, t = %.3f s", ode.Position(t_out), t_out);
-      progress.Update(t_out, detail);
+      const double t = integrator.time();
+      std::snprintf(detail, sizeof detail, "x = %.1f m, t = %.3f s",
+                    options.start_position_m + options.speed_mps * t, t);
+      progress.Update(t, detail);
     }
   }
   progress.Finish();
-  summary.integrator = cvode.counters();
-  if (models.catenary && !s.contact_force_n.empty())
-    summary.initial_contact_force_n = s.contact_force_n.front();
-  summary.wall_time_s =
-      std::chrono::duration<double>(std::chrono::steady_clock::now() - wall_start).count();
-  return summary;
+  return integrator.Summary();
 }
 
 }  // namespace panto

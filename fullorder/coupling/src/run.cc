@@ -11,6 +11,7 @@
 #include "panto/core/plot.h"
 #include "panto/core/spectrum.h"
 #include "panto/core/statistics.h"
+#include "panto/coupling/coupled_run.h"
 #include "panto/multibody/articulated_pantograph.h"
 
 namespace fs = std::filesystem;
@@ -472,7 +473,7 @@ nlohmann::json MakeSummary(const Case& c, const PassageSeries& series,
   return j;
 }
 
-RunResult RunCase(const Case& c, const std::string& out_dir, bool progress) {
+RunResult RunCase(const Case& c, const std::string& out_dir, bool progress, bool resume) {
   const CaseOptions& o = c.options;
   const double t_end = o.run.duration_s();
   const double x_begin = o.run.start_position_m, x_end = x_begin + o.run.distance_m;
@@ -483,11 +484,20 @@ RunResult RunCase(const Case& c, const std::string& out_dir, bool progress) {
   if (o.run.aero_model == AeroModelKind::kNone) pantograph_options.articulated.bar_drag = false;
   const std::unique_ptr<Pantograph> pantograph = MakePantograph(pantograph_options);
   const Catenary catenary(o.catenary);
-  const auto aero = MakeAeroLoadModel(o.run.aero_model, o.aero, 0.0, t_end, x_begin, x_end);
+  const bool coupled = o.run.aero_model == AeroModelKind::kCfd;
+  const NoAeroLoads no_loads;  // cfd: the flow gives the loads (coupled_run.h)
+  const auto aero =
+      coupled ? nullptr : MakeAeroLoadModel(o.run.aero_model, o.aero, 0.0, t_end, x_begin, x_end);
   RoofSource roof = MakeRoofSource(c);
   const InflowSource inflow = MakeInflowSource(c);
 
-  if (!out_dir.empty()) OpenRunDirectory(out_dir);
+  if (coupled) CoupledFlowOptions(c, inflow.flow->InflowAt(0.0));  // bad flow case: refuse now
+  const std::string checkpoint = (fs::path(out_dir) / "checkpoint.h5").string();
+  if (!out_dir.empty()) {
+    OpenRunDirectory(out_dir);
+    // A fresh run must not leave an older run's checkpoint to be resumed.
+    if (!resume) fs::remove(checkpoint);
+  }
 
   RunResult result;
   PassageOptions po;
@@ -497,10 +507,24 @@ RunResult RunCase(const Case& c, const std::string& out_dir, bool progress) {
   po.output_dt_s = o.run.output_dt_s;
   po.integrator = o.run.integrator;
   po.progress = progress;
-  result.passage =
-      SimulatePassage({pantograph.get(), &catenary, aero.get(), roof.base.get(), inflow.flow.get()},
-                      po, &result.series);
+  const PassageModels models{pantograph.get(), &catenary, coupled ? &no_loads : aero.get(),
+                             roof.base.get(), inflow.flow.get()};
+  CoupledPassageResult coupled_result;
+  if (coupled) {
+    coupled_result = RunCoupledPassage(c, models, po, &result.series, out_dir, resume, progress);
+    result.passage = coupled_result.passage;
+  } else {
+    result.passage = SimulatePassage(models, po, &result.series);
+  }
   result.summary = MakeSummary(c, result.series, result.passage);
+  if (coupled) {
+    result.summary["coupling"] = coupled_result.coupling;
+    if (!out_dir.empty()) {
+      WriteSnapshots((fs::path(out_dir) / "snapshots.h5").string(), coupled_result.snapshots);
+      // A finished run needs no checkpoint; a failed one keeps its last good one.
+      if (result.passage.ok()) fs::remove(checkpoint);
+    }
+  }
   result.summary["carbody_info"] = roof.info;
   result.summary["inflow_info"] = inflow.info;
   std::string equivalent_yaml;

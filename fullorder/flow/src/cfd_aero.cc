@@ -103,4 +103,12 @@ AeroForces CfdAeroLoads::Advance(const AeroWindow& window) {
 
 void CfdAeroLoads::Accept() { accepted_ = solver_->Save(); }
 
+void CfdAeroLoads::RestoreAccepted(const FlowSolver::Checkpoint& checkpoint, long steps,
+                                   long not_converged) {
+  solver_->Restore(checkpoint);  // throws for a checkpoint of another mesh
+  accepted_ = checkpoint;
+  steps_ = steps;
+  not_converged_ = not_converged;
+}
+
 }  // namespace panto::flow

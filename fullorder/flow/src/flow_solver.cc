@@ -1160,4 +1160,14 @@ double FlowSolver::Vorticity(int cell) const {
   return gradient_[cell](0, 2) - gradient_[cell](1, 1);
 }
 
+double MaxFreeStreamDeviation(const FlowSolver& s, const State& u_inf) {
+  const double momentum = std::hypot(u_inf[1], u_inf[2]);
+  const State scale(u_inf[0], momentum, momentum, u_inf[3]);
+  double worst = 0;
+  for (int c = 0; c < s.mesh().num_cells(); ++c)
+    worst = std::max(
+        worst, ((s.conservative().col(c) - u_inf).cwiseQuotient(scale)).cwiseAbs().maxCoeff());
+  return worst;
+}
+
 }  // namespace panto::flow

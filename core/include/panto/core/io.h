@@ -108,6 +108,8 @@ class Hdf5Writer {
 // Reading back what Hdf5Writer wrote (round trips, and the ROM's snapshot reader).
 std::vector<double> ReadHdf5Vector(const std::string& path, const std::string& dataset);
 std::string ReadHdf5String(const std::string& path, const std::string& dataset);
+// Whether `dataset` exists in the file (false for a missing file too).
+bool Hdf5HasDataset(const std::string& path, const std::string& dataset);
 double ReadHdf5AttributeReal(const std::string& path, const std::string& object,
                              const std::string& name);
 

@@ -42,7 +42,8 @@ struct AeroKinematics {
   std::array<double, kNumAeroBodies> w_mps{};
 };
 
-enum class AeroModelKind { kNone, kPrescribed, kQuasiSteady };
+// kCfd is the windowed flow model (WindowedAeroLoadModel below), run by the coupling driver.
+enum class AeroModelKind { kNone, kPrescribed, kQuasiSteady, kCfd };
 const EnumNames<AeroModelKind>& AeroModelNames();
 
 struct AeroOptions {
@@ -126,7 +127,8 @@ class WindowedAeroLoadModel {
   virtual void Accept() = 0;
 };
 
-// The model of `kind` for a run over [t_begin, t_end] covering [x_begin, x_end].
+// The instantaneous model of `kind` (not kCfd) for a run over [t_begin, t_end] covering [x_begin,
+// x_end].
 std::unique_ptr<AeroLoadModel> MakeAeroLoadModel(AeroModelKind kind, const AeroOptions& options,
                                                  double t_begin_s, double t_end_s, double x_begin_m,
                                                  double x_end_m);

@@ -10,6 +10,7 @@
 #include "panto/core/cvode.h"
 #include "panto/core/keys.h"
 #include "panto/core/spectrum.h"
+#include "panto/coupling/coupling_driver.h"
 #include "panto/multibody/base_excitation.h"
 #include "panto/multibody/lumped_pantograph.h"
 #include "panto/tunnel/train_tunnel.h"
@@ -40,6 +41,20 @@ struct OutputOptions {
   bool figures = true;  // PNG figures through gnuplot
 };
 
+// The full-order coupling of `run.aero_model: cfd`: the flow of a flow case around the panhead
+// and the pantograph, advanced together window by window.
+struct CouplingCaseOptions {
+  CouplingOptions driver;
+  // The flow case (a `panto flow` case file with a panhead mesh) whose mesh, numerics,
+  // boundaries and time step (flow.time.dt_s) the coupled flow uses; its inflow, motion and
+  // end time are the run's.
+  std::string flow_case;
+  std::vector<std::string> flow_overrides;  // "key=value" applied to the flow case
+  double warmup_s = 0.02;       // flow alone, bodies fixed, before t = 0 (impulsive start), >= 0
+  int checkpoint_every = 1000;  // windows between checkpoints (checkpoint.h5); 0: none
+  int fields_every = 0;         // windows between flow fields in snapshots.h5; 0: none
+};
+
 struct CaseOptions {
   RunOptions run;
   AirOptions air;
@@ -49,6 +64,7 @@ struct CaseOptions {
   CatenaryOptions catenary;
   CarbodyOptions carbody;
   AeroOptions aero;
+  CouplingCaseOptions coupling;
   OutputOptions output;
 
   // Cross-section checks (each section's own IsValid, and those between sections).

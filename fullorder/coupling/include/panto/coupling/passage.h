@@ -8,6 +8,7 @@
 // no step straddles a discontinuity of the forcing or its slope.
 #pragma once
 
+#include <memory>
 #include <string>
 #include <vector>
 
@@ -89,5 +90,51 @@ struct PassageSummary {
 
 PassageSummary SimulatePassage(const PassageModels& models, const PassageOptions& options,
                                PassageSeries* series);
+
+// The same integration taken piece by piece: what the coupling driver advances window by
+// window. Samples are recorded on the output grid (every output_dt_s from 0) as it passes; a
+// restored checkpoint drops those recorded after it.
+class PassageIntegrator {
+ public:
+  // Starts at t = 0 (static equilibrium under the aerodynamic loads at t = 0, or
+  // options.initial_state) and records the first sample. The models, options and series must
+  // outlive the integrator.
+  PassageIntegrator(const PassageModels& models, const PassageOptions& options,
+                    PassageSeries* series);
+  ~PassageIntegrator();
+  PassageIntegrator(const PassageIntegrator&) = delete;
+  PassageIntegrator& operator=(const PassageIntegrator&) = delete;
+
+  // Integrates to `t_s` (at most the end of the passage). False if the integrator failed; the
+  // summary then says why.
+  bool AdvanceTo(double t_s);
+  double time() const;
+  double end_time() const;  // the last sample's time
+  std::vector<double> state() const;
+  // Where the aerodynamic bodies are and the strip's height, at the current state.
+  AeroKinematics Kinematics() const;
+
+  // The integrator's state: restoring it restarts CVODE there (its step history is not kept,
+  // so a run that restores at every window start is repeatable from any of them).
+  struct Checkpoint {
+    double t_s = 0;
+    std::vector<double> y;
+    bool in_contact = false, damped = false;
+    double t_kink_s = 0;
+    size_t samples = 0, events = 0;
+    long contact_losses = 0, contact_regains = 0, damping_switches = 0, kink_restarts = 0;
+  };
+  Checkpoint Save() const;
+  void Restore(const Checkpoint& checkpoint);
+  // The located events up to a checkpoint read from disk (Restore keeps only a count).
+  void SetEvents(std::vector<ContactEvent> events);
+
+  // The summary so far (counters, events, wall time of the integrator).
+  PassageSummary Summary() const;
+
+ private:
+  struct Impl;
+  std::unique_ptr<Impl> impl_;
+};
 
 }  // namespace panto

@@ -30,7 +30,10 @@ struct RunResult {
 // run directory. Throws panto::Error for bad input found while building the models (a missing
 // or short CSV file); a numerical failure is returned in result.passage (and summary.json
 // says "status": "failed").
-RunResult RunCase(const Case& c, const std::string& out_dir, bool progress = false);
+// With aero_model cfd the passage is the coupled full-order one (coupled_run.h): it also writes
+// snapshots.h5 and checkpoints, and `resume` continues from out_dir/checkpoint.h5.
+RunResult RunCase(const Case& c, const std::string& out_dir, bool progress = false,
+                  bool resume = false);
 
 // The pantograph model of the options (lumped chain or articulated linkage).
 std::unique_ptr<Pantograph> MakePantograph(const PantographOptions& options);

@@ -35,6 +35,11 @@ class CfdAeroLoads final : public WindowedAeroLoadModel {
   long steps() const { return steps_; }
   long steps_not_converged() const { return not_converged_; }
 
+  // The accepted flow state, for a checkpoint on disk; restoring it (with the counters) makes
+  // the next Advance continue bit for bit.
+  const FlowSolver::Checkpoint& accepted() const { return accepted_; }
+  void RestoreAccepted(const FlowSolver::Checkpoint& checkpoint, long steps, long not_converged);
+
  private:
   // The window being advanced, read by the boundary conditions at time t.
   InflowState InflowAt(double t) const;

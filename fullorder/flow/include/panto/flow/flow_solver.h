@@ -234,4 +234,9 @@ class FlowSolver {
   State limiter_scale_sq_;
 };
 
+// The largest deviation of the solver's conservative state from `u_inf` (conservative), each
+// variable relative to its free-stream scale (density, momentum magnitude, energy): the
+// free-stream preservation measure.
+double MaxFreeStreamDeviation(const FlowSolver& solver, const State& u_inf);
+
 }  // namespace panto::flow

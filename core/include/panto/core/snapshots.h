@@ -1,0 +1,50 @@
+// The snapshot file, snapshots.h5: what a full-order run hands to the reduced models, and the
+// only thing they read (docs/file_formats.md). One sample per coupling window end.
+//
+//   /meta/case_yaml      the case file as written (string)
+//   /meta/case_name      string
+//   /meta/code_version   string
+//   /meta/parameters/<name>  one real each: speed_mps, tunnel_length_m, tunnel_area_m2, ...
+//   /meta/parameter_names    their names, one per line (string)
+//   /meta/input_names    the datasets under /inputs, one name per line (string)
+//   /meta/output_names   the datasets under /outputs, one name per line (string)
+//   /time                s, one per sample
+//   /inputs/<name>       inflow state, body positions and velocities, roof motion
+//   /outputs/<name>      lift and drag per body (N)
+//   /fields/time         s, one per stored field (optional)
+//   /fields/conservative float32, fields x (4 cells): rho, rho u, rho v, rho E per cell
+//   /mesh/nodes, /mesh/cells   the flow mesh at rest (with /fields only)
+#pragma once
+
+#include <map>
+#include <string>
+#include <vector>
+
+namespace panto {
+
+struct SnapshotSet {
+  std::string case_yaml, case_name, code_version;
+  std::map<std::string, double> parameters;
+  std::vector<double> time_s;
+  std::map<std::string, std::vector<double>> inputs, outputs;  // each as long as time_s
+  // Optional fields: each row holds 4 x cells values (cell-major).
+  std::vector<double> field_time_s;
+  std::vector<std::vector<float>> fields;
+  std::vector<double> mesh_nodes;  // x0, y0, x1, y1, ...
+  std::vector<int> mesh_cells;     // 4 per cell, -1 padding for triangles
+
+  size_t size() const { return time_s.size(); }
+  // Appends one sample of every input and output (the maps' names must already be there, or
+  // the set still be empty).
+  void Append(double t_s, const std::map<std::string, double>& in,
+              const std::map<std::string, double>& out);
+  // Drops the samples after the first `n` (and the fields after them).
+  void Truncate(size_t n);
+};
+
+// Writes the set atomically (temporary name, then rename). Throws panto::Error naming the file.
+void WriteSnapshots(const std::string& path, const SnapshotSet& set);
+// Reads a snapshot file back; throws panto::Error naming the file and the missing dataset.
+SnapshotSet ReadSnapshots(const std::string& path);
+
+}  // namespace panto

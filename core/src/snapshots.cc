@@ -1,0 +1,129 @@
+#include "panto/core/snapshots.h"
+
+#include <sstream>
+
+#include "panto/core/error.h"
+#include "panto/core/io.h"
+
+namespace panto {
+
+void SnapshotSet::Append(double t_s, const std::map<std::string, double>& in,
+                         const std::map<std::string, double>& out) {
+  const bool first = time_s.empty();
+  auto add = [&](std::map<std::string, std::vector<double>>* to,
+                 const std::map<std::string, double>& values) {
+    PANTO_ASSERT(first || values.size() == to->size(), "snapshot sample with other names");
+    for (const auto& [name, v] : values) {
+      PANTO_ASSERT(first || to->count(name), "snapshot sample with a new name");
+      (*to)[name].push_back(v);
+    }
+  };
+  time_s.push_back(t_s);
+  add(&inputs, in);
+  add(&outputs, out);
+}
+
+void SnapshotSet::Truncate(size_t n) {
+  if (n >= time_s.size()) return;
+  const double t_last = n ? time_s[n - 1] : -1e300;
+  time_s.resize(n);
+  for (auto* m : {&inputs, &outputs})
+    for (auto& [name, v] : *m) v.resize(n);
+  size_t k = 0;
+  while (k < field_time_s.size() && field_time_s[k] <= t_last) ++k;
+  field_time_s.resize(k);
+  fields.resize(k);
+}
+
+namespace {
+std::string JoinLines(const std::map<std::string, std::vector<double>>& m) {
+  std::string s;
+  for (const auto& [name, v] : m) s += name + "\n";
+  return s;
+}
+std::vector<std::string> SplitLines(const std::string& text) {
+  std::vector<std::string> lines;
+  std::istringstream in(text);
+  for (std::string line; std::getline(in, line);)
+    if (!line.empty()) lines.push_back(line);
+  return lines;
+}
+}  // namespace
+
+void WriteSnapshots(const std::string& path, const SnapshotSet& set) {
+  Hdf5Writer h5(path);
+  h5.WriteString("/meta/case_yaml", set.case_yaml);
+  h5.WriteString("/meta/case_name", set.case_name);
+  h5.WriteString("/meta/code_version", set.code_version);
+  std::string names;
+  for (const auto& [name, value] : set.parameters) {
+    h5.WriteVector("/meta/parameters/" + name, {value});
+    names += name + "\n";
+  }
+  h5.WriteString("/meta/parameter_names", names);
+  h5.WriteString("/meta/input_names", JoinLines(set.inputs));
+  h5.WriteString("/meta/output_names", JoinLines(set.outputs));
+  h5.WriteVector("/time", set.time_s);
+  for (const auto& [name, v] : set.inputs) {
+    PANTO_ASSERT(v.size() == set.time_s.size(), "snapshot input ", name, " of another length");
+    h5.WriteVector("/inputs/" + name, v);
+  }
+  for (const auto& [name, v] : set.outputs) {
+    PANTO_ASSERT(v.size() == set.time_s.size(), "snapshot output ", name, " of another length");
+    h5.WriteVector("/outputs/" + name, v);
+  }
+  if (!set.fields.empty()) {
+    const size_t width = set.fields.front().size();
+    std::vector<float> all;
+    all.reserve(width * set.fields.size());
+    for (const auto& f : set.fields) {
+      PANTO_ASSERT(f.size() == width, "snapshot fields of different sizes");
+      all.insert(all.end(), f.begin(), f.end());
+    }
+    h5.WriteVector("/fields/time", set.field_time_s);
+    h5.WriteFloatMatrix("/fields/conservative", all, set.fields.size(), width);
+    h5.WriteMatrix("/mesh/nodes", set.mesh_nodes, set.mesh_nodes.size() / 2, 2);
+    h5.WriteIntMatrix("/mesh/cells", set.mesh_cells, set.mesh_cells.size() / 4, 4);
+  }
+  h5.Commit();
+}
+
+SnapshotSet ReadSnapshots(const std::string& path) {
+  SnapshotSet set;
+  set.case_yaml = ReadHdf5String(path, "/meta/case_yaml");
+  set.case_name = ReadHdf5String(path, "/meta/case_name");
+  set.code_version = ReadHdf5String(path, "/meta/code_version");
+  for (const std::string& name : SplitLines(ReadHdf5String(path, "/meta/parameter_names"))) {
+    const auto v = ReadHdf5Vector(path, "/meta/parameters/" + name);
+    PANTO_CHECK(v.size() == 1, path, ": /meta/parameters/", name, " is not one value");
+    set.parameters[name] = v[0];
+  }
+  set.time_s = ReadHdf5Vector(path, "/time");
+  auto read_group = [&](const char* group, const char* list,
+                        std::map<std::string, std::vector<double>>* to) {
+    for (const std::string& name : SplitLines(ReadHdf5String(path, list))) {
+      auto v = ReadHdf5Vector(path, std::string(group) + name);
+      PANTO_CHECK(v.size() == set.time_s.size(), path, ": ", group, name, " has ", v.size(),
+                  " samples, /time has ", set.time_s.size());
+      (*to)[name] = std::move(v);
+    }
+  };
+  read_group("/inputs/", "/meta/input_names", &set.inputs);
+  read_group("/outputs/", "/meta/output_names", &set.outputs);
+  if (Hdf5HasDataset(path, "/fields/time")) {
+    set.field_time_s = ReadHdf5Vector(path, "/fields/time");
+    const std::vector<double> all = ReadHdf5Vector(path, "/fields/conservative");
+    const size_t rows = set.field_time_s.size();
+    PANTO_CHECK(rows > 0 && all.size() % rows == 0, path,
+                ": /fields/conservative does not match /fields/time");
+    const size_t width = all.size() / rows;
+    for (size_t r = 0; r < rows; ++r)
+      set.fields.emplace_back(all.begin() + static_cast<std::ptrdiff_t>(r * width),
+                              all.begin() + static_cast<std::ptrdiff_t>((r + 1) * width));
+    set.mesh_nodes = ReadHdf5Vector(path, "/mesh/nodes");
+    for (double c : ReadHdf5Vector(path, "/mesh/cells")) set.mesh_cells.push_back(int(c));
+  }
+  return set;
+}
+
+}  // namespace panto

@@ -1,0 +1,30 @@
+# The paper's open-air verification case at 360 km/h with two-way coupling (Table 1, "two-way
+# coupling"): the panhead's 2D flow (the mesh, numerics and flow step of
+# flow_panhead_open_360.yaml) and the DSA380 pantograph on the eq. 2 catenary, advanced
+# together window by window. The flow runs alone for 20 ms first, past its impulsive start.
+#
+# Expected key output: summary.json's coupling block (windows, mean iterations per window,
+# none at the cap), the lift on strip+support and bracket from the flow, the contact force
+# statistics; snapshots.h5 with one sample per window.
+run:
+  speed_mps: 100.0
+  distance_m: 800.0
+  output_dt_s: 0.0005
+  stats_skip_m: 20.0
+  aero_model: cfd
+  inflow: open_air
+pantograph:
+  include: dsa380
+catenary:
+  include: paper_eq2
+carbody:
+  model: none
+coupling:
+  mode: tight
+  window_s: 0.0002
+  tolerance: 0.001
+  max_iterations: 8
+  acceleration: iqn_ils
+  flow_case: flow_panhead_open_360.yaml
+  warmup_s: 0.02
+  checkpoint_every: 500

@@ -1,0 +1,113 @@
+#include "panto/coupling/coupling_driver.h"
+
+#include <algorithm>
+#include <cmath>
+
+#include "panto/core/error.h"
+
+namespace panto {
+
+const EnumNames<CouplingMode>& CouplingModeNames() {
+  static const EnumNames<CouplingMode> names = {{CouplingMode::kTight, "tight"},
+                                                {CouplingMode::kLoose, "loose"}};
+  return names;
+}
+
+bool CouplingOptions::IsValid(std::string* error) const {
+  if (!(window_s > 0.0)) {
+    *error = "coupling.window_s = " + FormatReal(window_s) + ": must be > 0";
+    return false;
+  }
+  if (!(tolerance > 0.0 && tolerance < 1.0)) {
+    *error = "coupling.tolerance = " + FormatReal(tolerance) + ": must be in (0, 1)";
+    return false;
+  }
+  if (max_iterations < 1) {
+    *error = "coupling.max_iterations = " + std::to_string(max_iterations) + ": must be >= 1";
+    return false;
+  }
+  return acceleration.IsValid(error);
+}
+
+CouplingDriver::CouplingDriver(CoupledPartition* flow, CoupledPartition* structure,
+                               Eigen::VectorXd motion_scale, const CouplingOptions& options)
+    : flow_(flow),
+      structure_(structure),
+      scale_(std::move(motion_scale)),
+      options_(options),
+      accelerator_(options.acceleration) {
+  PANTO_ASSERT(flow_ && structure_);
+  PANTO_ASSERT(scale_.size() == structure_->AcceptedOutput().size());
+  PANTO_ASSERT((scale_.array() > 0.0).all());
+}
+
+WindowReport CouplingDriver::Advance(double t0, double t1) {
+  PANTO_ASSERT(t1 > t0);
+  const WindowReport report =
+      options_.mode == CouplingMode::kTight ? AdvanceTight(t0, t1) : AdvanceLoose(t0, t1);
+  ++counters_.windows;
+  counters_.iterations += report.iterations;
+  counters_.max_iterations = std::max(counters_.max_iterations, report.iterations);
+  if (!report.converged) {
+    ++counters_.windows_at_cap;
+    if (counters_.capped_window_ends_s.size() < 100)
+      counters_.capped_window_ends_s.push_back(report.t_end_s);
+    counters_.max_residual = std::max(counters_.max_residual, report.residual);
+  }
+  return report;
+}
+
+WindowReport CouplingDriver::AdvanceLoose(double t0, double t1) {
+  const Eigen::VectorXd motion0 = structure_->AcceptedOutput();
+  const Eigen::VectorXd force0 = flow_->AcceptedOutput();
+  // Lagged forces: the start's, held over the window.
+  const Eigen::VectorXd motion1 = structure_->Advance(t0, t1, force0, force0);
+  flow_->Advance(t0, t1, motion0, motion1);
+  structure_->Accept();
+  flow_->Accept();
+  motion_previous_ = motion0;
+  has_previous_ = true;
+  return {t1, 1, 0.0, true};
+}
+
+WindowReport CouplingDriver::AdvanceTight(double t0, double t1) {
+  const Eigen::VectorXd motion0 = structure_->AcceptedOutput();
+  const Eigen::VectorXd force0 = flow_->AcceptedOutput();
+  // Unknowns in scaled form: x = motion / scale.
+  Eigen::VectorXd x = motion0.cwiseQuotient(scale_);
+  if (has_previous_) x += x - motion_previous_.cwiseQuotient(scale_);
+  accelerator_.BeginWindow();
+  WindowReport report;
+  report.t_end_s = t1;
+  report.converged = false;
+  for (int k = 1; k <= options_.max_iterations; ++k) {
+    const Eigen::VectorXd force1 = flow_->Advance(t0, t1, motion0, x.cwiseProduct(scale_));
+    const Eigen::VectorXd h = structure_->Advance(t0, t1, force0, force1).cwiseQuotient(scale_);
+    report.iterations = k;
+    report.residual = (h - x).norm() / std::max(h.norm(), 1.0);
+    if (report.residual <= options_.tolerance) {
+      report.converged = true;
+      break;
+    }
+    if (k < options_.max_iterations) x = accelerator_.Next(x, h);
+  }
+  accelerator_.EndWindow();
+  flow_->Accept();
+  structure_->Accept();
+  motion_previous_ = motion0;
+  has_previous_ = true;
+  return report;
+}
+
+CouplingDriver::State CouplingDriver::state() const {
+  return {motion_previous_, has_previous_, accelerator_.state(), counters_};
+}
+
+void CouplingDriver::set_state(const State& s) {
+  motion_previous_ = s.motion_previous;
+  has_previous_ = s.has_previous;
+  accelerator_.set_state(s.accelerator);
+  counters_ = s.counters;
+}
+
+}  // namespace panto
