@@ -41,6 +41,10 @@ for case_file in "$src"/data/cases/*.yaml; do
   short=()
   grep -q 'aero_model: cfd' "$case_file" && short=(--set run.distance_m=1 --set run.stats_skip_m=0 --set output.psd_segment_s=0.004 --set output.figures=false
       --set coupling.warmup_s=0.002 --set "coupling.flow_overrides=[flow.mesh.panhead.near_size_m=0.05, flow.mesh.panhead.far_size_m=0.4, flow.mesh.panhead.body_size_m=0.012]")
+  # A tunnel case's train must be shorter than the run: a 1 m train keeps the tunnel-fed path.
+  grep -q 'aero_model: cfd' "$case_file" && grep -q 'inflow: tunnel' "$case_file" &&
+    short+=(--set train.length_m=1 --set train.nose_length_m=0.4 --set train.tail_length_m=0.4
+            --set train.pantograph_from_nose_m=0.5)
   if "$panto" validate "$case_file" --quiet >/dev/null && "$panto" run "$case_file" --quiet --out "$work/$name" "${short[@]}" >"$work/$name.log" 2>&1; then
     check_dir "$name" "$work/$name" "$([ ${#short[@]} -gt 0 ] && echo none || echo figures)"
     if [ ${#short[@]} -gt 0 ] && [ ! -s "$work/$name/snapshots.h5" ]; then
@@ -56,6 +60,7 @@ done
 # panto track on every case with a vehicle
 for case_file in "$src"/data/cases/*.yaml; do
   grep -q 'include: crh_trailer\|model: vehicle' "$case_file" || continue
+  grep -q 'aero_model: cfd' "$case_file" && continue  # the same vehicle as the quasi-steady cases
   name=$(basename "$case_file" .yaml)_track
   if "$panto" track "$case_file" --quiet --out "$work/$name" >"$work/$name.log" 2>&1 &&
      [ -s "$work/$name/summary.json" ] && [ -s "$work/$name/carbody.csv" ] && [ -s "$work/$name/irregularity.csv" ]; then

@@ -3,6 +3,7 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <cstdio>
 #include <filesystem>
 
 #include "panhead_fixture.h"
@@ -32,23 +33,47 @@ TEST(CfdAeroLoads, AWindowRepeatedFromTheAcceptedStateGivesTheSameForces) {
   FlowCaseOptions o = CoarsePanheadCase(100.0, 1.8e-5);
   o.run.dt_s = 1e-4;
   const InflowState in{100.0, 101325.0, 1.225};
-  CfdAeroLoads model(o, 0.0, in);
-  model.Advance(Window(0.0, 2e-3, 0.0, 0.0, in));
-  model.Accept();
-  // An iteration that moved the strips differently, then the one that is kept: the model must
-  // not remember the first.
-  const AeroForces other = model.Advance(Window(2e-3, 4e-3, 0.0, 0.01, in));
-  const AeroForces first = model.Advance(Window(2e-3, 4e-3, 0.0, 0.002, in));
-  const AeroForces again = model.Advance(Window(2e-3, 4e-3, 0.0, 0.002, in));
-  EXPECT_EQ(first[AeroBody::kStripSupport], again[AeroBody::kStripSupport]);
-  EXPECT_EQ(first[AeroBody::kBracket], again[AeroBody::kBracket]);
-  EXPECT_NE(first[AeroBody::kStripSupport], other[AeroBody::kStripSupport]);
-  EXPECT_EQ(first[AeroBody::kArms], 0.0);  // the section has no arms
-  EXPECT_EQ(model.steps(), 20 + 3 * 20);
+  const AeroWindow kept = Window(2e-3, 4e-3, 0.0, 0.002, in),
+                   other = Window(2e-3, 4e-3, 0.0, 0.01, in);
+  // Two models through the same first window; one then tries other motion before the kept one.
+  CfdAeroLoads a(o, 0.0, in), b(o, 0.0, in), c(o, 0.0, in);
+  for (CfdAeroLoads* m : {&a, &b, &c}) {
+    m->Advance(Window(0.0, 2e-3, 0.0, 0.0, in));
+    m->Accept();
+  }
+  const AeroForces cold = a.Advance(kept);
+  const AeroForces moved = b.Advance(other);
+  const AeroForces warm = b.Advance(kept);  // starts each step from the last attempt's
+  const AeroForces same = c.Advance(kept);
+  // A first attempt from the accepted state is repeatable bit for bit.
+  EXPECT_EQ(cold[AeroBody::kStripSupport], same[AeroBody::kStripSupport]);
+  EXPECT_EQ(cold[AeroBody::kBracket], same[AeroBody::kBracket]);
+  EXPECT_NE(cold[AeroBody::kStripSupport], moved[AeroBody::kStripSupport]);
+  // A later attempt converges to the same flow from a better start: against both windows solved
+  // to a residual drop of 1e-10, it is as close as the first attempt (both stop at the inner
+  // tolerance or cap).
+  FlowCaseOptions deep = o;
+  deep.flow.time.max_inner = 30;
+  deep.flow.time.inner_tolerance = 1e-10;
+  CfdAeroLoads d(deep, 0.0, in);
+  d.Advance(Window(0.0, 2e-3, 0.0, 0.0, in));
+  d.Accept();
+  const AeroForces exact = d.Advance(kept);
+  for (AeroBody body : {AeroBody::kStripSupport, AeroBody::kBracket}) {
+    const double cold_error = std::abs(cold[body] - exact[body]);
+    const double warm_error = std::abs(warm[body] - exact[body]);
+    std::printf(
+        "%s: converged %.4f N; first attempt %.4f N (off by %.2e), after another motion "
+        "%.4f N (off by %.2e); the other motion's %.4f N\n",
+        ToString(body), exact[body], cold[body], cold_error, warm[body], warm_error, moved[body]);
+    EXPECT_LT(warm_error, 2 * cold_error + 1e-3 * std::abs(exact[body])) << ToString(body);
+  }
+  EXPECT_EQ(cold[AeroBody::kArms], 0.0);  // the section has no arms
+  EXPECT_EQ(b.steps(), 20 + 2 * 20);
   // A window that does not start where the accepted flow is.
-  EXPECT_THROW(model.Advance(Window(3e-3, 5e-3, 0.0, 0.0, in)), Error);
-  model.Accept();
-  EXPECT_NO_THROW(model.Advance(Window(4e-3, 5e-3, 0.002, 0.002, in)));
+  EXPECT_THROW(a.Advance(Window(3e-3, 5e-3, 0.0, 0.0, in)), Error);
+  a.Accept();
+  EXPECT_NO_THROW(a.Advance(Window(4e-3, 5e-3, 0.002, 0.002, in)));
 }
 
 TEST(FlowPanheadMesh, AUsersMshWithTheSameGroupsIsAPanhead) {

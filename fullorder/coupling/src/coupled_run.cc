@@ -486,9 +486,11 @@ CoupledPassageResult RunCoupledPassage(const Case& c, const PassageModels& model
   // The flow, past its impulsive start with the bodies fixed.
   flow::CfdAeroLoads cfd(flow_options, -co.warmup_s, inflow0);
   Eigen::VectorXd f0(2);
+  double warmup_wall_s = 0;
   if (resume) {
     f0 = ToEigen(ReadHdf5Vector(checkpoint_path, "/meta/initial_forces"));
   } else if (co.warmup_s > 0) {
+    const auto warmup_start = std::chrono::steady_clock::now();
     AeroWindow w;
     w.t_begin_s = -co.warmup_s;
     w.t_end_s = 0.0;
@@ -496,6 +498,8 @@ CoupledPassageResult RunCoupledPassage(const Case& c, const PassageModels& model
     const AeroForces f = cfd.Advance(w);
     cfd.Accept();
     f0 << f.lift_n[kStrip], f.lift_n[kBracket];
+    warmup_wall_s =
+        std::chrono::duration<double>(std::chrono::steady_clock::now() - warmup_start).count();
   } else {
     f0.setZero();
   }
@@ -580,6 +584,7 @@ CoupledPassageResult RunCoupledPassage(const Case& c, const PassageModels& model
       {"flow_steps", cfd.steps()},
       {"flow_steps_not_converged", cfd.steps_not_converged()},
       {"warmup_s", co.warmup_s},
+      {"warmup_wall_s", warmup_wall_s},
       {"initial_lift_n", {f0(0), f0(1)}},
       {"resumed_from_s", result.resumed ? nlohmann::json(result.resumed_from_s) : nlohmann::json()},
       {"windows_per_s", static_cast<double>(state.window - first_window) /

@@ -81,6 +81,15 @@ AeroForces CfdAeroLoads::Advance(const AeroWindow& window) {
   const int n = std::max(1, static_cast<int>(std::ceil((t1 - t0) / options_.run.dt_s - 1e-9)));
   const double dt = (t1 - t0) / n;
   std::vector<double> dz(kNumPanheadBodies, 0.0);
+  // The same window again (a coupling iteration): each step starts from the last attempt's.
+  const bool repeat =
+      t0 == warm_t0_ && t1 == warm_t1_ && static_cast<int>(last_states_.size()) == n;
+  if (!repeat) {
+    last_states_.resize(n);
+    reference_norms_.assign(n, 0.0);
+  }
+  warm_t0_ = t0;
+  warm_t1_ = t1;
   for (int k = 1; k <= n; ++k) {
     const double t = t0 + k * dt, f = Fraction(t);
     const int s = static_cast<int>(AeroBody::kStripSupport),
@@ -88,7 +97,12 @@ AeroForces CfdAeroLoads::Advance(const AeroWindow& window) {
     dz[kStripSupportBody] = window.begin.z_m[s] + f * (window.end.z_m[s] - window.begin.z_m[s]);
     dz[kBracketBody] = window.begin.z_m[b] + f * (window.end.z_m[b] - window.begin.z_m[b]);
     dz[kRoofBody] = window.roof_z_begin_m + f * (window.roof_z_end_m - window.roof_z_begin_m);
-    const StepReport r = solver_->Step(k == n ? t1 - solver_->time() : dt, motion_->NodesAt(dz));
+    const double step = k == n ? t1 - solver_->time() : dt;
+    const StepReport r = repeat ? solver_->Step(step, motion_->NodesAt(dz),
+                                                {&last_states_[k - 1], reference_norms_[k - 1]})
+                                : solver_->Step(step, motion_->NodesAt(dz));
+    if (!repeat) reference_norms_[k - 1] = r.initial_norm;
+    last_states_[k - 1] = solver_->conservative();
     ++steps_;
     if (!r.converged) ++not_converged_;
     PANTO_CHECK(!r.failed, "aero model cfd: the flow failed at t = " + FormatReal(r.time_s) +
@@ -101,12 +115,16 @@ AeroForces CfdAeroLoads::Advance(const AeroWindow& window) {
   return out;
 }
 
-void CfdAeroLoads::Accept() { accepted_ = solver_->Save(); }
+void CfdAeroLoads::Accept() {
+  accepted_ = solver_->Save();
+  warm_t0_ = warm_t1_ = std::numeric_limits<double>::quiet_NaN();  // the next window is new
+}
 
 void CfdAeroLoads::RestoreAccepted(const FlowSolver::Checkpoint& checkpoint, long steps,
                                    long not_converged) {
   solver_->Restore(checkpoint);  // throws for a checkpoint of another mesh
   accepted_ = checkpoint;
+  warm_t0_ = warm_t1_ = std::numeric_limits<double>::quiet_NaN();
   steps_ = steps;
   not_converged_ = not_converged;
 }

@@ -802,6 +802,20 @@ StepReport FlowSolver::Step(double dt_s, const std::vector<Vec2>& nodes_at_end) 
   return report;
 }
 
+StepReport FlowSolver::Step(double dt_s, const std::vector<Vec2>& nodes_at_end,
+                            const WarmStart& warm) {
+  PANTO_ASSERT(!warm.guess || warm.guess->cols() == mesh_.num_cells());
+  warm_ = &warm;
+  try {
+    const StepReport report = Step(dt_s, nodes_at_end);
+    warm_ = nullptr;
+    return report;
+  } catch (...) {
+    warm_ = nullptr;
+    throw;
+  }
+}
+
 StepReport FlowSolver::StepRk3(double dt) {
   StepReport report;
   const int nc = mesh_.num_cells();
@@ -1052,7 +1066,11 @@ StepReport FlowSolver::StepDualTime(double dt) {
   // Initial guess: linear extrapolation in time when asked for (and physical). It saves inner
   // iterations when the step resolves the flow, but amplifies the error left by unconverged
   // inner iterations when the step is long, so it is off by default.
-  if (steps_taken_ > 0 && options_.time.extrapolate_guess) {
+  if (warm_ && warm_->guess) {
+    u_ = *warm_->guess;
+    std::string ignored;
+    if (!CheckPhysical(u_, &ignored)) u_ = u_n_;
+  } else if (steps_taken_ > 0 && options_.time.extrapolate_guess) {
     const double w = dt / dt_previous_;
     u_ = u_n_ + w * (u_n_ - u_nm1_);
     std::string ignored;
@@ -1065,7 +1083,7 @@ StepReport FlowSolver::StepDualTime(double dt) {
   for (;; ++iteration) {
     UnsteadyResidual(u_, t_new, residual_);
     norm = UnsteadyNorm(residual_);
-    if (iteration == 0) norm0 = norm;
+    if (iteration == 0) norm0 = warm_ && warm_->reference_norm > 0 ? warm_->reference_norm : norm;
     if (norm <= options_.time.inner_tolerance * norm0 || norm < 1e-14) break;
     if (iteration == options_.time.max_inner) {
       report.converged = false;
@@ -1092,6 +1110,7 @@ StepReport FlowSolver::StepDualTime(double dt) {
   report.inner_iterations = iteration;
   report.krylov_iterations = static_cast<int>(krylov_iterations_ - krylov_before);
   report.residual_drop = norm0 > 0 ? norm / norm0 : 0.0;
+  report.initial_norm = norm0;
   if (moving_) {
     swept_previous_.swap(swept_);
     for (int c = 0; c < nc; ++c) {

@@ -4,8 +4,10 @@
 // driver iterates (panto/aero/aero_load_model.h, WindowedAeroLoadModel).
 #pragma once
 
+#include <limits>
 #include <memory>
 #include <string>
+#include <vector>
 
 #include "panto/aero/aero_load_model.h"
 #include "panto/flow/flow_case.h"
@@ -25,6 +27,11 @@ class CfdAeroLoads final : public WindowedAeroLoadModel {
   CfdAeroLoads& operator=(const CfdAeroLoads&) = delete;
 
   std::string name() const override { return "cfd"; }
+  // Advances from the accepted state. The first attempt at a window is repeatable bit for bit;
+  // a later attempt at the same window (a coupling iteration) starts each flow step's inner
+  // iterations from the last attempt's state and measures their tolerance against the first
+  // attempt's residual, so it converges to the same tolerance in a fraction of the work
+  // (about 0.2 Newton steps a step instead of 3 on the default panhead).
   AeroForces Advance(const AeroWindow& window) override;
   void Accept() override;
 
@@ -51,6 +58,11 @@ class CfdAeroLoads final : public WindowedAeroLoadModel {
   std::unique_ptr<FlowSolver> solver_;
   FlowSolver::Checkpoint accepted_;
   AeroWindow window_;
+  // The last Advance's states after each flow step and its first attempt's reference norms:
+  // a repeated window starts each step from there (FlowSolver::WarmStart).
+  std::vector<Eigen::Matrix4Xd> last_states_;
+  std::vector<double> reference_norms_;
+  double warm_t0_ = std::numeric_limits<double>::quiet_NaN(), warm_t1_ = warm_t0_;
   PanheadForces forces_;
   long steps_ = 0, not_converged_ = 0;
 };

@@ -110,6 +110,7 @@ struct StepReport {
   int inner_iterations = 0;   // dual time (Newton steps for newton_krylov); 0 for explicit steps
   int krylov_iterations = 0;  // newton_krylov: GMRES vectors (residual evaluations) in the step
   double residual_drop = 0;   // final / first inner residual norm
+  double initial_norm = 0;    // dual time: the norm the inner tolerance was measured against
   bool converged = true;      // false: the inner iterations hit max_inner
   bool failed = false;        // non-physical state (negative density or pressure)
   std::string message;        // what failed, where
@@ -133,6 +134,15 @@ class FlowSolver {
   // motion (the geometric conservation law). Dual time only. Throws panto::Error if the motion
   // would invert a cell. On a failed step the mesh and state are left as they were.
   StepReport Step(double dt_s, const std::vector<Vec2>& nodes_at_end);
+  // The same step again with a better start (the coupling's later iterations of a window):
+  // the inner iterations start from `guess` and stop when the unsteady residual is below the
+  // inner tolerance times `reference_norm` (the first attempt's StepReport::initial_norm), so
+  // that a repeated step with nearly the same motion costs a residual evaluation or two.
+  struct WarmStart {
+    const Eigen::Matrix4Xd* guess = nullptr;
+    double reference_norm = 0;
+  };
+  StepReport Step(double dt_s, const std::vector<Vec2>& nodes_at_end, const WarmStart& warm);
   // Largest explicit step for the acoustic CFL number `cfl` (viscous limit included).
   double StableTimeStep(double cfl);
 
@@ -191,6 +201,7 @@ class FlowSolver {
   void ComputeSpectralRadii();
   void Evaluate(const Eigen::Matrix4Xd& u, double t, Eigen::Matrix4Xd& r);
   StepReport StepDualTime(double dt);
+  const WarmStart* warm_ = nullptr;  // during Step(dt, nodes, warm) only
   StepReport StepRk3(double dt);
   double UnsteadyNorm(const Eigen::Matrix4Xd& r) const;
   bool CheckPhysical(const Eigen::Matrix4Xd& u, std::string* message) const;

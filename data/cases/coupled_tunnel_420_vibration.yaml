@@ -1,0 +1,36 @@
+# The paper's tunnel case at 420 km/h with car-body vibration ("train disp": the roof of a CRH-type trailer car on ballastless track as the pantograph's base, and as the moving roof of the flow), full order: the panhead's 2D flow fed by the 1D
+# train-tunnel flow (relative air speed, pressure and density at the pantograph over the
+# passage), its strips, supports and bracket moving with the DSA380 pantograph on the eq. 2
+# catenary, coupled tightly window by window (Tables 2-5, Figures 5-8).
+#
+# Expected key output: summary.json's coupling block (windows, iterations per window, none at
+# the cap), the lift on strip+support and bracket from the flow as the pantograph passes the
+# portals, the contact force statistics; snapshots.h5 for the reduced models. About an hour on
+# two cores for the 800 m (bench/time_coupled_passage.sh); docs/verification.md says how the
+# 2D section's lift compares with the paper's.
+run:
+  speed_mps: 116.67
+  distance_m: 800.0
+  output_dt_s: 0.0005
+  stats_skip_m: 20.0
+  aero_model: cfd
+  inflow: tunnel
+pantograph:
+  include: dsa380
+catenary:
+  include: paper_eq2
+carbody:
+  include: crh_trailer
+tunnel:
+  include: paper_480m
+train:
+  include: crh_three_car
+coupling:
+  mode: tight
+  window_s: 0.0002
+  tolerance: 0.001
+  max_iterations: 8
+  acceleration: iqn_ils
+  flow_case: flow_panhead_tunnel_360.yaml   # its inflow is replaced by this run's
+  warmup_s: 0.02
+  checkpoint_every: 500
