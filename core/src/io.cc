@@ -310,6 +310,20 @@ std::string ReadHdf5String(const std::string& path, const std::string& dataset) 
   }
 }
 
+std::vector<std::string> SplitLines(const std::string& text) {
+  std::vector<std::string> lines;
+  std::istringstream in(text);
+  for (std::string line; std::getline(in, line);)
+    if (!line.empty()) lines.push_back(line);
+  return lines;
+}
+
+std::string JoinLines(const std::vector<std::string>& lines) {
+  std::string s;
+  for (const auto& line : lines) s += line + "\n";
+  return s;
+}
+
 bool Hdf5HasDataset(const std::string& path, const std::string& dataset) {
   H5::Exception::dontPrint();
   try {

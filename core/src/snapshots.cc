@@ -1,7 +1,5 @@
 #include "panto/core/snapshots.h"
 
-#include <sstream>
-
 #include "panto/core/error.h"
 #include "panto/core/io.h"
 
@@ -9,7 +7,7 @@ namespace panto {
 
 void SnapshotSet::Append(double t_s, const std::map<std::string, double>& in,
                          const std::map<std::string, double>& out) {
-  const bool first = time_s.empty();
+  [[maybe_unused]] const bool first = time_s.empty();
   auto add = [&](std::map<std::string, std::vector<double>>* to,
                  const std::map<std::string, double>& values) {
     PANTO_ASSERT(first || values.size() == to->size(), "snapshot sample with other names");
@@ -36,17 +34,10 @@ void SnapshotSet::Truncate(size_t n) {
 }
 
 namespace {
-std::string JoinLines(const std::map<std::string, std::vector<double>>& m) {
-  std::string s;
-  for (const auto& [name, v] : m) s += name + "\n";
-  return s;
-}
-std::vector<std::string> SplitLines(const std::string& text) {
-  std::vector<std::string> lines;
-  std::istringstream in(text);
-  for (std::string line; std::getline(in, line);)
-    if (!line.empty()) lines.push_back(line);
-  return lines;
+std::string NamesOf(const std::map<std::string, std::vector<double>>& m) {
+  std::vector<std::string> names;
+  for (const auto& [name, v] : m) names.push_back(name);
+  return JoinLines(names);
 }
 }  // namespace
 
@@ -61,8 +52,8 @@ void WriteSnapshots(const std::string& path, const SnapshotSet& set) {
     names += name + "\n";
   }
   h5.WriteString("/meta/parameter_names", names);
-  h5.WriteString("/meta/input_names", JoinLines(set.inputs));
-  h5.WriteString("/meta/output_names", JoinLines(set.outputs));
+  h5.WriteString("/meta/input_names", NamesOf(set.inputs));
+  h5.WriteString("/meta/output_names", NamesOf(set.outputs));
   h5.WriteVector("/time", set.time_s);
   for (const auto& [name, v] : set.inputs) {
     PANTO_ASSERT(v.size() == set.time_s.size(), "snapshot input ", name, " of another length");

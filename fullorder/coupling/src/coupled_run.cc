@@ -4,7 +4,6 @@
 #include <cmath>
 #include <cstdio>
 #include <filesystem>
-#include <sstream>
 
 #include "panto/core/error.h"
 #include "panto/core/io.h"
@@ -204,19 +203,6 @@ std::vector<std::pair<std::string, std::vector<double>*>> SeriesColumns(PassageS
           {"state", &s.state}};
 }
 
-std::string Lines(const std::vector<std::string>& v) {
-  std::string s;
-  for (const auto& x : v) s += x + "\n";
-  return s;
-}
-std::vector<std::string> SplitLines(const std::string& text) {
-  std::vector<std::string> lines;
-  std::istringstream in(text);
-  for (std::string line; std::getline(in, line);)
-    if (!line.empty()) lines.push_back(line);
-  return lines;
-}
-
 struct CoupledState {
   long window = 0;  // windows done
   Eigen::VectorXd initial_forces;
@@ -233,7 +219,7 @@ void WriteCheckpoint(const std::string& path, const Case& c, const CoupledState&
   Hdf5Writer h5(path);
   h5.WriteString("/meta/case_source", c.source);
   h5.WriteString("/meta/case_text", c.text);
-  h5.WriteString("/meta/case_overrides", Lines(c.overrides));
+  h5.WriteString("/meta/case_overrides", JoinLines(c.overrides));
   h5.WriteVector("/meta/time_s", {t});
   h5.WriteVector("/meta/window", {static_cast<double>(s.window)});
   h5.WriteVector("/meta/initial_forces", ToVector(s.initial_forces));
@@ -303,8 +289,8 @@ void WriteCheckpoint(const std::string& path, const Case& c, const CoupledState&
     h5.WriteVector("/snapshots/outputs/" + name, v);
     out_names.push_back(name);
   }
-  h5.WriteString("/snapshots/input_names", Lines(in_names));
-  h5.WriteString("/snapshots/output_names", Lines(out_names));
+  h5.WriteString("/snapshots/input_names", JoinLines(in_names));
+  h5.WriteString("/snapshots/output_names", JoinLines(out_names));
   h5.WriteVector("/snapshots/field_time", snap.field_time_s);
   std::vector<double> fields;
   for (const auto& row : snap.fields) fields.insert(fields.end(), row.begin(), row.end());

@@ -108,6 +108,11 @@ class Hdf5Writer {
 // Reading back what Hdf5Writer wrote (round trips, and the ROM's snapshot reader).
 std::vector<double> ReadHdf5Vector(const std::string& path, const std::string& dataset);
 std::string ReadHdf5String(const std::string& path, const std::string& dataset);
+// Names stored one per line in an HDF5 string (lists of datasets, overrides): the non-empty
+// lines of `text`, and the other way round.
+std::vector<std::string> SplitLines(const std::string& text);
+std::string JoinLines(const std::vector<std::string>& lines);
+
 // Whether `dataset` exists in the file (false for a missing file too).
 bool Hdf5HasDataset(const std::string& path, const std::string& dataset);
 double ReadHdf5AttributeReal(const std::string& path, const std::string& object,
