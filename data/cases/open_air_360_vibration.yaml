@@ -20,5 +20,5 @@ catenary:
 carbody:
   include: crh_trailer
 aero:
-  strip_support: {cl: 0.05512, area_m2: 0.1}
-  bracket: {cl: -0.020604, area_m2: 0.1}
+  strip_support: {cl: -0.05512, area_m2: 0.1}
+  bracket: {cl: 0.089636, area_m2: 0.1}

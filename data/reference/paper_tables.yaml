@@ -52,6 +52,7 @@ table5:  # strip acceleration in the tunnel
     no_disp_420: [10.07, -8.35, 0.02, 2.94, -5.16, -44.67]
     disp_420: [13.31, -12.99, 0.01, 3.63, 17.10, -13.92]
 notes:
+  - "Table 2 counts uplift as negative (the paper: 'Negative values indicate uplift forces'); panto counts it positive. Its strip+support lift of +33.76 N at 360 km/h is a downward force of 33.76 N, its bracket's -81.01 N an uplift of 81.01 N. The values here are as printed; compare -value with panto's lift."
   - "Differences are relative to the 360 km/h case without vibration, as (row - base) / base with the base's sign (so a less negative bracket lift is a negative difference)."
   - "Table 4, disp_360: the std difference is printed -8.39 % but (0.00336 - 0.00310)/0.00310 = +8.39 %; the text also quotes 0.00366 m."
   - "Table 5, disp_360: the min difference is printed -19.79 %; the printed values give -19.75 %."
