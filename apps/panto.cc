@@ -16,6 +16,7 @@
 #include "panto/core/keys.h"
 #include "panto/coupling/case.h"
 #include "panto/coupling/coupled_run.h"
+#include "panto/coupling/paper_report.h"
 #include "panto/coupling/run.h"
 #include "panto/coupling/verification.h"
 #include "panto/flow/flow_case.h"
@@ -313,6 +314,17 @@ int Verify(const std::vector<std::string>& names, std::string out_dir, bool list
   return every ? 0 : kExitFailure;
 }
 
+// `panto report`: the paper's Tables 2-5 beside the given runs, on stdout and in FILE.
+int Report(const std::vector<std::string>& dirs, const std::string& out_file) {
+  const std::string report = panto::PaperComparisonReport(dirs);
+  std::fputs(report.c_str(), stdout);
+  if (!out_file.empty()) {
+    panto::WriteTextFileAtomic(out_file, report);
+    std::fprintf(stderr, "wrote %s\n", out_file.c_str());
+  }
+  return 0;
+}
+
 int main(int argc, char** argv) {
   CLI::App app{
       "panto: pantograph-catenary dynamics of a high-speed train, in the open air and "
@@ -373,6 +385,15 @@ int main(int argc, char** argv) {
   verify->add_option("--out,-o", out_dir, "Where verify.json goes (default: out/verify)");
   verify->add_flag("--list", list_checks, "Name the checks and stop");
 
+  auto* report = app.add_subcommand(
+      "report", "Set runs of the paper's tunnel cases beside its Tables 2-5 (Markdown)");
+  std::vector<std::string> report_dirs;
+  std::string report_file;
+  report->add_option("runs", report_dirs, "Run directories (one per paper row)")
+      ->required()
+      ->check(CLI::ExistingDirectory);
+  report->add_option("--out,-o", report_file, "Also write the report to this file");
+
   auto* keys = app.add_subcommand("keys", "List every case-file key with unit, default and range");
   keys->add_flag("--markdown", markdown, "Print the reference page (docs/case_reference.md)");
 
@@ -396,6 +417,7 @@ int main(int argc, char** argv) {
     if (flow->parsed()) return Flow(case_path, overrides, out_dir, quiet);
     if (validate->parsed()) return Validate(case_path, overrides, quiet);
     if (verify->parsed()) return Verify(check_names, out_dir, list_checks);
+    if (report->parsed()) return Report(report_dirs, report_file);
     if (keys->parsed()) return Keys(markdown);
   } catch (const panto::Error& e) {
     std::fprintf(stderr, "panto: error: %s\n", e.what());

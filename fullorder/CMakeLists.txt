@@ -18,6 +18,8 @@ add_library(panto_fullorder
   coupling/src/coupling_driver.cc
   coupling/src/coupled_run.cc
   coupling/src/verification.cc
+  coupling/src/model_checks.cc
+  coupling/src/paper_report.cc
   coupling/src/case.cc
   coupling/src/passage.cc
   coupling/src/run.cc

@@ -42,7 +42,8 @@ panto_gtest(verification_tests
   verification/test_tunnel.cc
   verification/test_articulated.cc)
 
-panto_gtest(coupling_tests coupling/test_coupling_driver.cc coupling/test_coupled_run.cc)
+panto_gtest(coupling_tests coupling/test_coupling_driver.cc coupling/test_coupled_run.cc
+  coupling/test_paper_report.cc)
 
 panto_gtest(regression_tests regression/test_regression.cc)
 

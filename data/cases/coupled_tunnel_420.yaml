@@ -5,7 +5,7 @@
 #
 # Expected key output: summary.json's coupling block (windows, iterations per window, none at
 # the cap), the lift on strip+support and bracket from the flow as the pantograph passes the
-# portals, the contact force statistics; snapshots.h5 for the reduced models. About an hour on
+# portals, the contact force statistics; snapshots.h5 for the reduced models. About 40 min on
 # two cores for the 800 m (bench/time_coupled_passage.sh); docs/verification.md says how the
 # 2D section's lift compares with the paper's.
 run:
@@ -17,6 +17,11 @@ run:
   inflow: tunnel
 pantograph:
   include: dsa380
+  # The paper's pantograph, not the published DSA380 set's 70 N: with no wind the lumped
+  # chain's mean contact force is its static uplift, and the paper's "no wind loads" mean is
+  # 162.42 N (Table 1). With 70 N the 2D section's net downforce (about -90 N at 360 km/h)
+  # would exceed the uplift and pull the pantograph off the wire.
+  static_uplift_n: 162.42
 catenary:
   include: paper_eq2
 carbody:

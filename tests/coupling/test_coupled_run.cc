@@ -136,7 +136,7 @@ TEST(CoupledPassage, ADivergingRunStopsWithAMessageAndKeepsItsLastCheckpoint) {
       "coupling.window_s=0.05",
       "coupling.checkpoint_every=1",
       "coupling.warmup_s=0",
-      LowSpeedCoupledOverrides(0.05, 0.05, false, ", flow.gas.viscosity_law=sutherland").back()};
+      LowSpeedFlowOverrides(0.05, false, ", flow.gas.viscosity_law=sutherland")};
   const RunResult r = RunCase(LoadCase(CoupledCasePath(), overrides), dir);
   ASSERT_FALSE(r.passage.ok());
   std::printf("diverging run: %s\n", r.passage.message.c_str());

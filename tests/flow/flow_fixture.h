@@ -7,6 +7,7 @@
 #include <string>
 #include <vector>
 
+#include "panto/coupling/model_checks.h"
 #include "panto/flow/flow_solver.h"
 #include "panto/flow/gmsh_mesh.h"
 
@@ -52,14 +53,7 @@ inline StateFunction Uniform(const State& w) {
 }
 
 // Non-dimensional air: R = 1, so T = p / rho.
-inline FlowOptions NonDimensional(double viscosity) {
-  FlowOptions o;
-  o.gas.gas_constant_j_per_kg_k = 1.0;
-  o.gas.viscosity_law = ViscosityLaw::kConstant;
-  o.gas.viscosity_pa_s = viscosity;
-  o.reference = {1.0, 1.0, 1.0, std::sqrt(1.4), 1.0};
-  return o;
-}
+inline FlowOptions NonDimensional(double viscosity) { return NonDimensionalAir(viscosity); }
 
 // Largest deviation of the conservative state from u_inf over the cells, relative to the
 // density, the momentum's magnitude (both components) and the energy of u_inf.

@@ -55,21 +55,4 @@ inline CatenaryOptions ConstantWire(double damping_per_stiffness_s) {
   return c;
 }
 
-// Times at which samples cross zero upwards, by linear interpolation between samples.
-inline std::vector<double> UpwardZeroCrossings(const std::vector<double>& t,
-                                               const std::vector<double>& y) {
-  std::vector<double> crossings;
-  for (size_t i = 1; i < y.size(); ++i)
-    if (y[i - 1] < 0.0 && y[i] >= 0.0)
-      crossings.push_back(t[i - 1] + (t[i] - t[i - 1]) * (-y[i - 1]) / (y[i] - y[i - 1]));
-  return crossings;
-}
-
-// One body's column of the recorded state.
-inline std::vector<double> StateColumn(const PassageSeries& s, int column) {
-  std::vector<double> out(s.size());
-  for (size_t i = 0; i < s.size(); ++i) out[i] = s.state[i * s.state_size + column];
-  return out;
-}
-
 }  // namespace panto::testing

@@ -8,6 +8,7 @@
 
 #include "panto/catenary/catenary.h"
 #include "panto/core/error.h"
+#include "panto/coupling/model_checks.h"
 #include "panto/coupling/passage.h"
 #include "panto/multibody/articulated_pantograph.h"
 #include "panto/multibody/lumped_pantograph.h"
@@ -97,38 +98,17 @@ TEST(Articulated, UndampedEnergyIsConserved) {
   EXPECT_LT(drift, kEnergyTolerance * swing * 100);  // 1e-4 of the motion's energy
 }
 
+// The measurement is ArticulatedStaticCharacteristic (coupling/model_checks.h), which `panto
+// verify` runs too.
 TEST(Articulated, StaticCharacteristicMatchesVirtualWork) {
+  std::printf("static uplift against height (the pantograph's characteristic):\n");
+  for (const UpliftPoint& u : ArticulatedStaticCharacteristic()) {
+    std::printf("  strip at %.4f m: %.4f N (model), %.4f N (virtual work)\n", u.strip_height_m,
+                u.model_n, u.virtual_work_n);
+    EXPECT_NEAR(u.model_n, u.virtual_work_n, kVirtualWorkTolerance * std::fabs(u.model_n));
+  }
   const ArticulatedOptions o;
   const ArticulatedPantograph p(o, 70.0);
-  // Positions from the joints alone, differentiated numerically: no Jacobian of the model.
-  auto centres = [&](double alpha, double* weight_height, double* strip_height) {
-    const auto j = p.JointsAt(alpha);
-    const double phi = std::atan2(j.B.y() - j.H.y(), j.B.x() - j.H.x()) -
-                       std::atan2(o.bracket_rod_point_m[1], o.bracket_rod_point_m[0]);
-    const double bracket_y =
-        j.H.y() + std::sin(phi) * o.bracket_centre_m[0] + std::cos(phi) * o.bracket_centre_m[1];
-    const double ys[5] = {0.5 * (j.O.y() + j.K.y()), 0.5 * (j.P.y() + j.H.y()),
-                          0.5 * (j.G.y() + j.P.y()), 0.5 * (j.Q.y() + j.B.y()), bracket_y};
-    *weight_height = 0.0;
-    for (int i = 0; i < 5; ++i) *weight_height += o.masses_kg[i] * ys[i];
-    *strip_height = j.H.y() + std::cos(phi) * o.strip_offset_m;
-  };
-  const double h = 1e-6, g = o.gravity_mps2, ms = o.masses_kg[5];
-  std::printf("static uplift against height (the pantograph's characteristic):\n");
-  for (double d = -0.15; d <= 0.151; d += 0.05) {
-    const double a = p.working_angle_rad() + d;
-    double wp, sp, wm, sm;
-    centres(a + h, &wp, &sp);
-    centres(a - h, &wm, &sm);
-    const double tau =
-        p.lifting_preload_nm() + o.lifting_stiffness_nm_per_rad * (p.working_angle_rad() - a);
-    // delta W = tau da - g d(sum m y) - (m_s g + F) dy_strip = 0
-    const double virtual_work = (tau * 2 * h - g * (wp - wm)) / (sp - sm) - ms * g;
-    const double model = p.StaticUplift(a);
-    std::printf("  strip at %.4f m: %.4f N (model), %.4f N (virtual work)\n", p.StaticHeight(a),
-                model, virtual_work);
-    EXPECT_NEAR(model, virtual_work, kVirtualWorkTolerance * std::fabs(model));
-  }
   EXPECT_NEAR(p.StaticUplift(p.working_angle_rad()), 70.0, 1e-9);
   EXPECT_NEAR(p.StaticHeight(p.working_angle_rad()), o.working_height_m, 1e-9);
 }

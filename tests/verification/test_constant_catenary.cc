@@ -6,6 +6,7 @@
 #include <cmath>
 #include <cstdio>
 
+#include "panto/coupling/model_checks.h"
 #include "passage_fixture.h"
 
 namespace panto {
@@ -15,25 +16,15 @@ using testing::PassageFixture;
 
 using testing::ConstantWire;
 
+// The measurement is SteadyContactOnAConstantWire (coupling/model_checks.h), which `panto
+// verify` runs too.
 TEST(ConstantCatenary, SteadyContactForceEqualsTheStaticUplift) {
-  PassageFixture fx;
-  fx.catenary = ConstantWire(0.01);
-  fx.options.duration_s = 20.0;
-  fx.options.output_dt_s = 1e-3;
-  // Start 5 mm away from equilibrium: the transient must decay onto the static force.
-  const LumpedPantograph p(fx.pantograph);
-  const auto eq = p.StaticEquilibrium(7000.0, 0.0, AeroForces{}, 0.0);
-  fx.options.initial_state = {eq.y_m[0] + 0.005, eq.y_m[1], eq.y_m[2], 0.0, 0.0, 0.0};
-  PassageSeries s;
-  ASSERT_TRUE(fx.Run(&s).ok());
-  const double final_force = s.contact_force_n.back();
-  // The uplift reaches the wire but for the 0.1 N/m roof spring's share, k3 y3 (~2 mN).
-  const double expected = 70.0 - 0.1 * s.state[(s.size() - 1) * 6 + 2];
+  const SteadyContact c = SteadyContactOnAConstantWire();
   std::printf("steady contact force %.9f N, static uplift less k3*y3 %.9f N (F0 = 70 N)\n",
-              final_force, expected);
-  EXPECT_NEAR(final_force, expected, 1e-6);
-  EXPECT_NEAR(final_force, 70.0, 0.01);
-  EXPECT_GT(std::fabs(s.contact_force_n.front() - 70.0), 30.0);  // it did start far away
+              c.contact_force_n, c.expected_n);
+  EXPECT_NEAR(c.contact_force_n, c.expected_n, 1e-6);
+  EXPECT_NEAR(c.contact_force_n, 70.0, 0.01);
+  EXPECT_GT(std::fabs(c.initial_force_n - 70.0), 30.0);  // it did start far away
 }
 
 TEST(ConstantCatenary, StartedAtEquilibriumItStaysThere) {

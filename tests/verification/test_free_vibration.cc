@@ -6,6 +6,7 @@
 #include <cstdio>
 
 #include "panto/core/spectrum.h"
+#include "panto/coupling/model_checks.h"
 #include "passage_fixture.h"
 
 namespace panto {
@@ -21,38 +22,17 @@ constexpr double kPublishedTolerance = 0.002;     // relative, against three pri
 // three highest bins of the Hann window: good to a few hundredths of a bin.
 constexpr double kSpectralPeakTolerance = 0.003;  // relative
 
+// The measurement is PantographModeFrequency (coupling/model_checks.h), which `panto verify`
+// runs too.
 TEST(FreeVibration, EachModeOscillatesAtItsEigenfrequency) {
-  const LumpedPantograph model(PassageFixture::Undamped());
-  std::vector<std::vector<double>> shapes;
-  const auto f = model.NaturalFrequenciesHz(0.0, &shapes);
   const double published[] = {0.0116, 6.558, 12.31};
   for (int mode = 0; mode < 3; ++mode) {
-    PassageFixture fx;
-    fx.pantograph = PassageFixture::Undamped();
-    fx.pantograph.static_uplift_n = 0.0;  // a constant force shifts the rest position only
-    fx.with_catenary = false;
-    const double period = 1.0 / f[mode];
-    fx.options.duration_s = 10.0 * period;
-    fx.options.output_dt_s = period / 2000.0;
-    fx.options.initial_state.assign(6, 0.0);
-    // A mode shape scaled to 1 cm on its largest component, released from rest.
-    double largest = 0.0;
-    int largest_body = 0;
-    for (int i = 0; i < 3; ++i)
-      if (std::fabs(shapes[mode][i]) > largest) largest = std::fabs(shapes[mode][largest_body = i]);
-    for (int i = 0; i < 3; ++i) fx.options.initial_state[i] = 0.01 * shapes[mode][i] / largest;
-    PassageSeries s;
-    ASSERT_TRUE(fx.Run(&s).ok());
-    const auto y = testing::StateColumn(s, largest_body);
-    const auto crossings = testing::UpwardZeroCrossings(s.time_s, y);
-    ASSERT_GE(crossings.size(), 9u);
-    const double measured =
-        static_cast<double>(crossings.size() - 1) / (crossings.back() - crossings.front());
+    const ModeFrequency f = PantographModeFrequency(mode);
     std::printf("mode %d: simulated %.6f Hz, eigen-solve %.6f Hz, published %.4g Hz\n", mode + 1,
-                measured, f[mode], published[mode]);
-    EXPECT_NEAR(measured, f[mode], kModeFrequencyTolerance * f[mode]);
+                f.simulated_hz, f.eigen_hz, published[mode]);
+    EXPECT_NEAR(f.simulated_hz, f.eigen_hz, kModeFrequencyTolerance * f.eigen_hz);
     EXPECT_NEAR(
-        measured, published[mode],
+        f.simulated_hz, published[mode],
         kPublishedTolerance * published[mode] + (mode == 0 ? 0.00005 : 0.0));  // 0.0116: 3 digits
   }
 }

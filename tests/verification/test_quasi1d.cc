@@ -6,6 +6,7 @@
 #include <cstdio>
 #include <numbers>
 
+#include "panto/coupling/model_checks.h"
 #include "panto/tunnel/quasi1d.h"
 
 namespace panto {
@@ -17,30 +18,9 @@ constexpr double kSodL1Tolerance = 3.5e-3;
 constexpr double kMinimumOrder = 1.8;
 constexpr double kConservationTolerance = 1e-13;  // relative, round-off of ~1e4 steps
 
-double SodL1(int cells, Limiter limiter) {
-  const ConstantDuct duct(1.0);
-  Quasi1dOptions o;
-  o.left = o.right = DuctEnd::kTransmissive;
-  o.limiter = limiter;
-  o.cfl = 0.8;
-  Quasi1dFlow flow(0.0, 1.0, cells, &duct, o);
-  flow.Initialise(0.0, [](double x, double* r, double* u, double* p) {
-    *r = x < 0.5 ? 1.0 : 0.125;
-    *u = 0.0;
-    *p = x < 0.5 ? 1.0 : 0.1;
-  });
-  flow.AdvanceTo(0.2);
-  double l1 = 0.0;
-  for (int i = 0; i < cells; ++i) {
-    double r, u, p;
-    ExactRiemann(1.4, 1.0, 0.0, 1.0, 0.125, 0.0, 0.1, (flow.x_centre(i) - 0.5) / 0.2, &r, &u, &p);
-    l1 += std::fabs(flow.rho(i) - r) * flow.dx();
-  }
-  return l1;
-}
-
+// The measurement is Quasi1dSodL1 (coupling/model_checks.h), which `panto verify` runs too.
 TEST(Quasi1d, SodShockTubeAgainstTheExactSolution) {
-  const double coarse = SodL1(200, Limiter::kVanLeer), fine = SodL1(400, Limiter::kVanLeer);
+  const double coarse = Quasi1dSodL1(200), fine = Quasi1dSodL1(400);
   std::printf("Sod, L1(rho): %.3e (200 cells), %.3e (400 cells), order %.2f\n", coarse, fine,
               std::log2(coarse / fine));
   EXPECT_LT(fine, kSodL1Tolerance);

@@ -9,6 +9,7 @@
 #include "panto/core/error.h"
 #include "panto/core/io.h"
 #include "panto/coupling/acceleration.h"
+#include "panto/coupling/model_checks.h"
 #include "panto/coupling/run.h"
 #include "panto/flow/flow_solver.h"
 #include "panto/flow/gmsh_mesh.h"
@@ -236,6 +237,98 @@ CheckResult FreeStreamOnTheMovingPanhead() {
   return r;
 }
 
+// The earlier models' rungs: each measurement comes from model_checks.h, which the tests
+// assert with the same bounds.
+
+CheckResult PantographModes() {
+  double worst = 0;
+  std::string detail = "simulated against eigen-solve:";
+  for (int mode = 0; mode < 3; ++mode) {
+    const ModeFrequency f = PantographModeFrequency(mode);
+    worst = std::max(worst, std::abs(f.simulated_hz / f.eigen_hz - 1));
+    char d[80];
+    std::snprintf(d, sizeof d, " %.6f / %.6f Hz", f.simulated_hz, f.eigen_hz);
+    detail += d;
+  }
+  CheckResult r;
+  r.measured = worst;
+  r.tolerance = 1e-5;
+  r.comparison = "at_most";
+  r.detail = "DSA380 chain free of the wire, each mode released alone, ten periods; " + detail +
+             " (largest relative difference)";
+  return r;
+}
+
+CheckResult SteadyContactForce() {
+  const SteadyContact c = SteadyContactOnAConstantWire();
+  CheckResult r;
+  r.measured = c.contact_force_n;
+  r.expected = c.expected_n;
+  r.tolerance = 1e-6;
+  r.unit = "N";
+  r.detail = "constant wire, started 5 mm off equilibrium, after 20 s: F0 - k3 y3";
+  return r;
+}
+
+CheckResult ArticulatedVirtualWork() {
+  double worst = 0;
+  for (const UpliftPoint& u : ArticulatedStaticCharacteristic())
+    worst = std::max(worst, std::abs(u.model_n - u.virtual_work_n) / std::abs(u.model_n));
+  CheckResult r;
+  r.measured = worst;
+  r.tolerance = 1e-6;
+  r.comparison = "at_most";
+  r.detail =
+      "articulated pantograph's static uplift at seven heights against virtual work on the "
+      "joints' positions (largest relative difference)";
+  return r;
+}
+
+CheckResult Quasi1dSod() {
+  CheckResult r;
+  r.measured = Quasi1dSodL1(400);
+  r.tolerance = 3.5e-3;
+  r.comparison = "at_most";
+  r.detail = "tunnel model's quasi-1D finite volumes, Sod at t = 0.2 on 400 cells: L1(rho)";
+  return r;
+}
+
+// A fitted order of at least 1.8 over three levels; `what` says what was refined.
+CheckResult SecondOrder(const std::vector<double>& h, const std::vector<double>& error,
+                        const std::string& what) {
+  CheckResult r;
+  r.measured = flow::FittedOrder(h, error);
+  r.expected = 1.8;
+  r.comparison = "at_least";
+  char d[80];
+  std::snprintf(d, sizeof d, ": errors %.3e, %.3e, %.3e, fitted order", error[0], error[1],
+                error[2]);
+  r.detail = what + d;
+  return r;
+}
+
+CheckResult VortexOrder() {
+  std::vector<double> h, error;
+  for (int n : {20, 40, 80}) {
+    h.push_back(10.0 / n);
+    error.push_back(flow::IsentropicVortexL1(n, false));
+  }
+  return SecondOrder(h, error,
+                     "Shu's vortex once round, RK3, no limiter, 20/40/80 quadrilaterals across, "
+                     "L1(rho)");
+}
+
+CheckResult CouetteOrder() {
+  std::vector<double> h, error;
+  for (int n : {8, 16, 32}) {
+    h.push_back(1.0 / n);
+    error.push_back(flow::CompressibleCouetteError(n, false).temperature);
+  }
+  return SecondOrder(h, error,
+                     "compressible Couette flow, 8/16/32 cells across, temperature as a fraction "
+                     "of the rise");
+}
+
 }  // namespace
 
 Eigen::MatrixXd DivergentMatrix(int n) {
@@ -260,17 +353,22 @@ std::string CoupledVerificationCase() {
   return path;
 }
 
-std::vector<std::string> LowSpeedCoupledOverrides(double distance, double window, bool converged,
-                                                  const std::string& extra_flow) {
+std::string LowSpeedFlowOverrides(double window, bool converged, const std::string& extra_flow) {
   char flow[600];
   std::snprintf(flow, sizeof flow,
                 "coupling.flow_overrides=[flow.mesh.panhead.near_size_m=0.04, "
                 "flow.mesh.panhead.far_size_m=0.4, flow.mesh.panhead.body_size_m=0.01, "
                 "flow.mesh.panhead.wake_length_m=0.3, flow.mesh.panhead.downstream_m=1.5, "
                 "flow.gas.viscosity_law=constant, flow.gas.viscosity_pa_s=0.03, "
-                "flow.time.dt_s=%.17g%s%s]",
+                "flow.time.threads=1, flow.time.dt_s=%.17g%s%s]",
                 window, converged ? ", flow.time.max_inner=10, flow.time.inner_tolerance=1e-6" : "",
                 extra_flow.c_str());
+  return flow;
+}
+
+std::vector<std::string> LowSpeedCoupledOverrides(double distance, double window, bool converged,
+                                                  const std::string& extra_flow) {
+  const std::string flow = LowSpeedFlowOverrides(window, converged, extra_flow);
   std::vector<std::string> o = {
       "run.speed_mps=20",     "run.distance_m=" + FormatReal(distance),  "run.stats_skip_m=0",
       "output.figures=false", "coupling.window_s=" + FormatReal(window), flow};
@@ -308,6 +406,26 @@ double TwoMassChainError(CouplingMode mode, int windows, double* mean_iterations
 
 const std::vector<VerificationCheck>& VerificationChecks() {
   static const std::vector<VerificationCheck> checks = {
+      {"multibody.mode_frequencies",
+       "the pantograph's free modes simulated against the eigen-solve", PantographModes},
+      {"catenary.steady_contact_force",
+       "on a wire of constant stiffness the contact force settles on the static uplift",
+       SteadyContactForce},
+      {"multibody.articulated_virtual_work",
+       "the articulated pantograph's static characteristic against virtual work",
+       ArticulatedVirtualWork},
+      {"tunnel.quasi1d_sod", "the tunnel model's finite volumes on Sod's shock tube", Quasi1dSod},
+      {"tunnel.nose_entry_wave",
+       "nose-entry compression wave of the 1D train-tunnel model against the classical theory",
+       NoseEntryWave},
+      {"flow.free_stream_moving_panhead",
+       "uniform flow stays uniform on the moving, deforming panhead mesh (GCL)",
+       FreeStreamOnTheMovingPanhead},
+      {"flow.isentropic_vortex_order",
+       "2D flow solver: Shu's isentropic vortex, observed order with the limiter off",
+       VortexOrder},
+      {"flow.couette_order", "2D flow solver: compressible Couette flow, observed order",
+       CouetteOrder},
       {"coupling.two_mass_loose_order",
        "two masses, three springs, split at the middle: loose coupling is first order",
        [] { return TwoMassOrder(CouplingMode::kLoose); }},
@@ -321,12 +439,6 @@ const std::vector<VerificationCheck>& VerificationChecks() {
       {"coupling.aitken_scalar",
        "Aitken on a scalar map of slope -3 (plain iteration diverges): the root in 2 evaluations",
        [] { return AcceleratorOnAffineMap(AccelerationKind::kAitken); }},
-      {"tunnel.nose_entry_wave",
-       "nose-entry compression wave of the 1D train-tunnel model against the classical theory",
-       NoseEntryWave},
-      {"flow.free_stream_moving_panhead",
-       "uniform flow stays uniform on the moving, deforming panhead mesh (GCL)",
-       FreeStreamOnTheMovingPanhead},
       {"coupling.panhead_tight_order",
        "coupled panhead and pantograph, tight coupling: order of the strip displacement by "
        "self-convergence in the window",

@@ -53,5 +53,11 @@ std::string CoupledVerificationCase();
 std::vector<std::string> LowSpeedCoupledOverrides(double distance_m, double window_s,
                                                   bool converged,
                                                   const std::string& extra_flow = "");
+// Its `coupling.flow_overrides=[...]` item alone: the coarse low-speed flow with steps of
+// `window_s`, on one thread (the mesh is too small for more to pay, and the tests run two at
+// a time), with `extra_flow` (", key=value, ...") added inside the list; for cases that keep
+// their own speed and distance.
+std::string LowSpeedFlowOverrides(double window_s, bool converged,
+                                  const std::string& extra_flow = "");
 
 }  // namespace panto

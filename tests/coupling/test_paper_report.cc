@@ -1,0 +1,161 @@
+// `panto report`: the paper's own statistics, written as if they were four runs, must give
+// back the paper's printed difference columns, and bad run directories are refused by name.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <filesystem>
+#include <fstream>
+#include <map>
+#include <nlohmann/json.hpp>
+#include <sstream>
+
+#include "panto/core/case_file.h"
+#include "panto/core/error.h"
+#include "panto/coupling/paper_report.h"
+
+namespace fs = std::filesystem;
+
+namespace panto {
+namespace {
+
+constexpr double kPrintedPercentTolerance = 0.05;  // the paper prints two decimals
+
+std::string Scratch(const std::string& name) {
+  const fs::path dir = fs::temp_directory_path() / ("panto_report_" + name);
+  fs::remove_all(dir);
+  fs::create_directories(dir);
+  return dir.string();
+}
+
+void WriteSummary(const std::string& dir, const nlohmann::json& summary) {
+  fs::create_directories(dir);
+  std::ofstream(dir + "/summary.json") << summary.dump();
+}
+
+// A summary.json whose signals are the paper's row `row`, lift converted to uplift positive.
+nlohmann::json PaperRowAsRun(const YAML::Node& paper, const std::string& row) {
+  nlohmann::json signals;
+  auto put = [&](const char* signal, const char* table, const std::string& key, bool flip) {
+    const YAML::Node v = paper[table]["rows"][key];
+    const double mx = v[0].as<double>(), mn = v[1].as<double>(), mean = v[2].as<double>();
+    signals[signal] = {{"max", flip ? -mn : mx},
+                       {"min", flip ? -mx : mn},
+                       {"mean", flip ? -mean : mean},
+                       {"std", v[3].as<double>()}};
+  };
+  put("lift_strip_support", "table2", "strip_support_" + row, true);
+  put("lift_bracket", "table2", "bracket_" + row, true);
+  put("lift_panhead", "table2", "panhead_" + row, true);
+  put("contact_force", "table3", row, false);
+  put("strip_displacement", "table4", row, false);
+  put("strip_acceleration", "table5", row, false);
+  const bool disp = row.rfind("disp", 0) == 0;
+  return {{"status", "success"},
+          {"case", "paper_" + row},
+          {"aero_model", "prescribed"},
+          {"inflow", "tunnel"},
+          {"carbody", disp ? "vehicle" : "none"},
+          {"speed_kmh", row.substr(row.size() - 3) == "360" ? 360.0 : 420.0},
+          {"signals", signals}};
+}
+
+// The report's "panto" lines, by section title and row label: their two difference columns.
+std::map<std::string, std::pair<std::string, std::string>> PantoDifferences(
+    const std::string& report) {
+  std::map<std::string, std::pair<std::string, std::string>> out;
+  std::istringstream in(report);
+  std::string line, section, label;
+  while (std::getline(in, line)) {
+    if (line.rfind("## ", 0) == 0) section = line.substr(3);
+    if (line.rfind("| ", 0) != 0) continue;
+    std::vector<std::string> cells;
+    std::stringstream ss(line.substr(1));
+    for (std::string c; std::getline(ss, c, '|');) cells.push_back(c);
+    if (cells.size() < 8) continue;
+    auto trim = [](std::string s) {
+      s.erase(0, s.find_first_not_of(' '));
+      s.erase(s.find_last_not_of(' ') + 1);
+      return s;
+    };
+    if (!trim(cells[0]).empty()) label = trim(cells[0]);
+    if (trim(cells[1]) == "panto") out[section + " / " + label] = {trim(cells[6]), trim(cells[7])};
+  }
+  return out;
+}
+
+TEST(PaperReport, ThePapersOwnValuesGiveItsDifferenceColumns) {
+  const YAML::Node paper =
+      ParseYaml(ReadDataFile("reference/paper_tables.yaml"), "paper_tables.yaml");
+  const std::string root = Scratch("paper");
+  std::vector<std::string> dirs;
+  for (const char* row : {"no_disp_360", "disp_360", "no_disp_420", "disp_420"}) {
+    dirs.push_back(root + "/" + row);
+    WriteSummary(dirs.back(), PaperRowAsRun(paper, row));
+  }
+  const auto differences = PantoDifferences(PaperComparisonReport(dirs));
+  // Table rows whose printed differences the report must reproduce: section, paper key, the
+  // columns of the printed differences (4 and 5 of the YAML rows).
+  struct Expect {
+    const char* section;
+    const char* table;
+    const char* prefix;
+  };
+  const Expect expects[] = {
+      {"Table 2: lift on contact strips + supports (N)", "table2", "strip_support_"},
+      {"Table 2: lift on the bracket (N)", "table2", "bracket_"},
+      {"Table 2: lift on the panhead (N)", "table2", "panhead_"},
+      {"Table 3: contact force (N)", "table3", ""},
+      {"Table 4: vertical displacement of the strip (m)", "table4", ""},
+      {"Table 5: vertical acceleration of the strip (m/s^2)", "table5", ""}};
+  const std::map<std::string, std::string> labels = {{"disp_360", "vibration, 360 km/h"},
+                                                     {"no_disp_420", "no vibration, 420 km/h"},
+                                                     {"disp_420", "vibration, 420 km/h"}};
+  int checked = 0;
+  for (const Expect& e : expects)
+    for (const auto& [row, label] : labels) {
+      const auto it = differences.find(std::string(e.section) + " / " + label);
+      ASSERT_NE(it, differences.end()) << e.section << " / " << label;
+      const YAML::Node v = paper[e.table]["rows"][std::string(e.prefix) + row];
+      const double printed[2] = {v[4].as<double>(), v[5].as<double>()};
+      const std::string got[2] = {it->second.first, it->second.second};
+      for (int k = 0; k < 2; ++k) {
+        const double value = std::stod(got[k]);
+        // Table 4's std difference of disp_360 is printed with the wrong sign (paper notes).
+        const bool misprint = std::string(e.table) == "table4" && row == "disp_360" && k == 0;
+        EXPECT_NEAR(value, misprint ? -printed[k] : printed[k], kPrintedPercentTolerance)
+            << e.section << " / " << label << " column " << k;
+        ++checked;
+      }
+    }
+  EXPECT_EQ(checked, 6 * 3 * 2);
+  fs::remove_all(root);
+}
+
+TEST(PaperReport, BadRunDirectoriesAreRefusedByName) {
+  const std::string root = Scratch("bad");
+  auto expect_error = [](const std::vector<std::string>& dirs, const std::string& needle) {
+    try {
+      PaperComparisonReport(dirs);
+      ADD_FAILURE() << "no error for " << needle;
+    } catch (const Error& e) {
+      EXPECT_NE(std::string(e.what()).find(needle), std::string::npos) << e.what();
+    }
+  };
+  expect_error({root + "/empty"}, "summary.json: no such file");
+  nlohmann::json run = {{"status", "success"}, {"speed_kmh", 300.0}, {"carbody", "none"},
+                        {"signals", nlohmann::json::object()}};
+  WriteSummary(root + "/slow", run);
+  expect_error({root + "/slow"}, "speed 300 km/h is not one of the paper's");
+  run["speed_kmh"] = 360.0;
+  run["status"] = "failed";
+  WriteSummary(root + "/failed", run);
+  expect_error({root + "/failed"}, "status is 'failed'");
+  run["status"] = "success";
+  WriteSummary(root + "/a", run);
+  WriteSummary(root + "/b", run);
+  expect_error({root + "/a", root + "/b"}, "are both the paper's row 'no_disp_360'");
+  fs::remove_all(root);
+}
+
+}  // namespace
+}  // namespace panto
