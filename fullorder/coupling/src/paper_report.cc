@@ -62,11 +62,22 @@ const char* StatName(int k) {
 
 }  // namespace
 
-ReportRun ReadReportRun(const std::string& dir) {
+namespace {
+
+// One run directory, placed among the paper's rows.
+struct ReportRun {
+  std::string dir, case_name, aero_model, inflow;
+  double speed_kmh = 0;
+  bool vibration = false;  // carbody.model: vehicle
+  std::string row;         // the paper's row key: no_disp_360, disp_360, no_disp_420, disp_420
+};
+
+// DIR/summary.json of a finished run, and the run placed among the paper's rows.
+ReportRun LoadRun(const std::string& dir, nlohmann::json* summary) {
   const std::string path = (std::filesystem::path(dir) / "summary.json").string();
   std::ifstream in(path);
   PANTO_CHECK(in.good(), "report: ", path, ": no such file (give run directories of panto run)");
-  nlohmann::json s;
+  nlohmann::json& s = *summary;
   try {
     s = nlohmann::json::parse(in);
   } catch (const std::exception& e) {
@@ -82,22 +93,25 @@ ReportRun ReadReportRun(const std::string& dir) {
   r.speed_kmh = s.value("speed_kmh", 0.0);
   r.vibration = s.value("carbody", "") == "vehicle";
   const long kmh = std::lround(r.speed_kmh);
-  PANTO_CHECK(std::abs(r.speed_kmh - static_cast<double>(kmh)) < 0.5 && (kmh == 360 || kmh == 420), "report: ", path,
-              ": speed ", r.speed_kmh, " km/h is not one of the paper's (360, 420 km/h)");
+  PANTO_CHECK(std::abs(r.speed_kmh - static_cast<double>(kmh)) < 0.5 && (kmh == 360 || kmh == 420),
+              "report: ", path, ": speed ", r.speed_kmh,
+              " km/h is not one of the paper's (360, 420 km/h)");
   r.row = std::string(r.vibration ? "disp_" : "no_disp_") + std::to_string(kmh);
   return r;
 }
+
+}  // namespace
 
 std::string PaperComparisonReport(const std::vector<std::string>& run_dirs) {
   PANTO_CHECK(!run_dirs.empty(), "report: no run directories given");
   std::map<std::string, ReportRun> runs;
   std::map<std::string, nlohmann::json> signals;
   for (const std::string& dir : run_dirs) {
-    ReportRun r = ReadReportRun(dir);
+    nlohmann::json summary;
+    ReportRun r = LoadRun(dir, &summary);
     PANTO_CHECK(!runs.count(r.row), "report: ", dir, " and ", runs[r.row].dir,
                 " are both the paper's row '", r.row, "' (", RowLabel(r.row), ")");
-    signals[r.row] = nlohmann::json::parse(
-        std::ifstream((std::filesystem::path(dir) / "summary.json").string()))["signals"];
+    signals[r.row] = summary["signals"];
     runs[r.row] = std::move(r);
   }
   const YAML::Node paper =
