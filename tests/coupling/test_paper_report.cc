@@ -142,7 +142,9 @@ TEST(PaperReport, BadRunDirectoriesAreRefusedByName) {
     }
   };
   expect_error({root + "/empty"}, "summary.json: no such file");
-  nlohmann::json run = {{"status", "success"}, {"speed_kmh", 300.0}, {"carbody", "none"},
+  nlohmann::json run = {{"status", "success"},
+                        {"speed_kmh", 300.0},
+                        {"carbody", "none"},
                         {"signals", nlohmann::json::object()}};
   WriteSummary(root + "/slow", run);
   expect_error({root + "/slow"}, "speed 300 km/h is not one of the paper's");

@@ -26,10 +26,9 @@ PassageSummary QuietPassage(const PantographOptions& pantograph, const Catenary*
   options.integrator.rel_tol = 1e-10;
   options.integrator.abs_tol = 1e-12;
   const LumpedPantograph p(pantograph);
-  const auto aero =
-      MakeAeroLoadModel(AeroModelKind::kNone, AeroOptions{}, 0.0, options.duration_s,
-                        options.start_position_m,
-                        options.start_position_m + options.speed_mps * options.duration_s);
+  const auto aero = MakeAeroLoadModel(
+      AeroModelKind::kNone, AeroOptions{}, 0.0, options.duration_s, options.start_position_m,
+      options.start_position_m + options.speed_mps * options.duration_s);
   const FixedBase base;
   const OpenAirFlow inflow(AirOptions{}, options.speed_mps);
   return SimulatePassage({&p, catenary, aero.get(), &base, &inflow}, options, series);
@@ -101,8 +100,8 @@ SteadyContact SteadyContactOnAConstantWire() {
   wire.damping_per_stiffness_s = 0.01;
   const Catenary catenary(wire);
   const PantographOptions pantograph;
-  const auto eq = LumpedPantograph(pantograph).StaticEquilibrium(wire.stiffness_max_n_per_m, 0.0,
-                                                                 AeroForces{}, 0.0);
+  const auto eq = LumpedPantograph(pantograph)
+                      .StaticEquilibrium(wire.stiffness_max_n_per_m, 0.0, AeroForces{}, 0.0);
   PassageOptions o;
   o.duration_s = 20.0;
   o.output_dt_s = 1e-3;

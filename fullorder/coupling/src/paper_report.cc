@@ -16,8 +16,7 @@ namespace panto {
 namespace {
 
 constexpr const char* kBaseRow = "no_disp_360";
-constexpr std::array<const char*, 4> kRows = {"no_disp_360", "disp_360", "no_disp_420",
-                                              "disp_420"};
+constexpr std::array<const char*, 4> kRows = {"no_disp_360", "disp_360", "no_disp_420", "disp_420"};
 
 // max, min, mean, std of one signal.
 using Stats = std::array<double, 4>;
@@ -59,10 +58,6 @@ const char* StatName(int k) {
   static const char* names[] = {"max", "min", "mean", "std"};
   return names[k];
 }
-
-}  // namespace
-
-namespace {
 
 // One run directory, placed among the paper's rows.
 struct ReportRun {
@@ -124,8 +119,8 @@ std::string PaperComparisonReport(const std::vector<std::string>& run_dirs) {
       "the paper counts uplift as negative, so its lift is shown with the sign changed (its\n"
       "max and min swap). The paper's own difference columns are recomputed from its values\n"
       "the same way (they agree with the printed ones to 0.05 points but for two misprints,\n"
-      "listed in data/reference/paper_tables.yaml).\n\n| paper row | run directory | case | aero model | inflow |\n"
-      "|---|---|---|---|---|\n";
+      "listed in data/reference/paper_tables.yaml).\n\n"
+      "| paper row | run directory | case | aero model | inflow |\n|---|---|---|---|---|\n";
   for (const char* row : kRows)
     if (runs.count(row)) {
       const ReportRun& r = runs[row];
@@ -133,8 +128,9 @@ std::string PaperComparisonReport(const std::vector<std::string>& run_dirs) {
              " | " + r.inflow + " |\n";
     }
   if (!runs.count(kBaseRow))
-    out += "\nNo run at 360 km/h without vibration was given: panto's difference columns are "
-           "empty.\n";
+    out +=
+        "\nNo run at 360 km/h without vibration was given: panto's difference columns are "
+        "empty.\n";
   for (const auto& [row, r] : runs)
     if (r.inflow != "tunnel")
       out += "\nNote: " + r.dir + " ran with inflow '" + r.inflow +
@@ -146,8 +142,8 @@ std::string PaperComparisonReport(const std::vector<std::string>& run_dirs) {
       {"lift_bracket", "Table 2: lift on the bracket (N)", "table2", "bracket_", true, kStd, kMean},
       {"lift_panhead", "Table 2: lift on the panhead (N)", "table2", "panhead_", true, kStd, kMean},
       {"contact_force", "Table 3: contact force (N)", "table3", "", false, kStd, kMin},
-      {"strip_displacement", "Table 4: vertical displacement of the strip (m)", "table4", "",
-       false, kStd, kMean},
+      {"strip_displacement", "Table 4: vertical displacement of the strip (m)", "table4", "", false,
+       kStd, kMean},
       {"strip_acceleration", "Table 5: vertical acceleration of the strip (m/s^2)", "table5", "",
        false, kStd, kMin},
   };
@@ -169,9 +165,8 @@ std::string PaperComparisonReport(const std::vector<std::string>& run_dirs) {
       Stats s;
       const nlohmann::json& j = signals[row][q.signal];
       for (int k = 0; k < 4; ++k)
-        s[k] = j.contains(StatName(k)) && j[StatName(k)].is_number()
-                   ? j[StatName(k)].get<double>()
-                   : std::nan("");
+        s[k] = j.contains(StatName(k)) && j[StatName(k)].is_number() ? j[StatName(k)].get<double>()
+                                                                     : std::nan("");
       return s;
     };
     const Stats paper_base = paper_stats(kBaseRow);
@@ -179,14 +174,13 @@ std::string PaperComparisonReport(const std::vector<std::string>& run_dirs) {
     our_base.fill(std::nan(""));
     if (runs.count(kBaseRow)) our_base = ours(kBaseRow);
     for (const char* row : kRows) {
+      const bool base_row = std::string(row) == kBaseRow;
       auto line = [&](const char* who, const Stats& s, const Stats& base) {
-        out += "| " + (std::string(who) == "paper" ? RowLabel(row) : std::string()) + " | " +
-               who + " | " + Number(s[kMax], format) + " | " + Number(s[kMin], format) + " | " +
+        auto difference = [&](int k) { return base_row ? "-" : Percent(s[k], base[k]); };
+        out += "| " + (std::string(who) == "paper" ? RowLabel(row) : std::string()) + " | " + who +
+               " | " + Number(s[kMax], format) + " | " + Number(s[kMin], format) + " | " +
                Number(s[kMean], format) + " | " + Number(s[kStd], format) + " | " +
-               (std::string(row) == kBaseRow ? "-" : Percent(s[q.difference_a], base[q.difference_a])) +
-               " | " +
-               (std::string(row) == kBaseRow ? "-" : Percent(s[q.difference_b], base[q.difference_b])) +
-               " |\n";
+               difference(q.difference_a) + " | " + difference(q.difference_b) + " |\n";
       };
       line("paper", paper_stats(row), paper_base);
       if (runs.count(row)) line("panto", ours(row), our_base);
