@@ -1,10 +1,11 @@
 #!/usr/bin/env bash
 # The panhead's refinement study (docs/verification.md): the fixed panhead in the open air,
-# mean and standard deviation of each lift (N) and the mean drag, on four meshes (cell sizes
-# 1.2 times the default's, the default, 1/1.25 and 1/1.9 of it), three steps (2e-4, 1e-4,
-# 5e-5 s) and three inner convergences, and the mean forces over the dynamic pressure at 300,
-# 360 and 420 km/h.
+# mean and standard deviation of each lift (N), the standard error of the bracket's mean lift
+# and the mean drag, on three meshes (every cell size 1.25 times the default's, the default,
+# 1/1.25 of it), three steps (2e-4, 1e-4, 5e-5 s) and three inner convergences, and the mean
+# forces over the dynamic pressure at 300, 360 and 420 km/h.
 # Usage: bench/panhead_refinement.sh [BUILD_DIR] [END_TIME_S] [STATISTICS_START_S]
+#   ONLY=REGEX in the environment runs only the rows whose name matches (e.g. ONLY='mesh|default').
 set -euo pipefail
 here=$(cd "$(dirname "$0")/.." && pwd)
 build=${1:-$here/build}
@@ -15,6 +16,7 @@ trap 'rm -rf "$out"' EXIT
 case_file="$here/data/cases/flow_panhead_open_360.yaml"
 run() {  # name, overrides...
   local name=$1; shift
+  if [ -n "${ONLY:-}" ] && ! [[ $name =~ $ONLY ]]; then return 0; fi
   local t0=$(date +%s.%N)
   "$build/apps/panto" flow "$case_file" --out "$out/$name" --quiet --set flow.output.fields_every_s=0 \
     --set flow.time.end_time_s="$end" --set flow.output.statistics_start_s="$start" "$@" >/dev/null
@@ -30,19 +32,20 @@ row = [sys.argv[2], str(cells), f"{j['end_time_s'] / j['steps']:.1e}"]
 for part in ("strip_support", "bracket", "panhead"):
     l = p[f"lift_{part}_n"]
     row += [f"{l['mean']:.1f}", f"{l['std']:.1f}"]
+    if part == "bracket":
+        row += [f"{l['mean_std_error']:.1f}"]
 row += [f"{p['drag_panhead_n']['mean']:.1f}", f"{p['drag_panhead_n']['mean'] / q:.4f}",
         f"{p['lift_panhead_n']['mean'] / q:.4f}", f"{p['lift_strip_support_frequency_hz']:.0f}",
         f"{wall:.0f}"]
 print("| " + " | ".join(row) + " |")
 PY
 }
-echo "| run | cells | dt (s) | strip+support lift mean | std | bracket lift mean | std | panhead lift mean | std | panhead drag mean (N) | drag / q (m^2) | lift / q (m^2) | strip lift peak (Hz) | wall (s) |"
-echo "|---|---|---|---|---|---|---|---|---|---|---|---|---|---|"
+echo "| run | cells | dt (s) | strip+support lift mean | std | bracket lift mean | std | its mean's std error | panhead lift mean | std | panhead drag mean (N) | drag / q (m^2) | lift / q (m^2) | strip lift peak (Hz) | wall (s) |"
+echo "|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|"
 m=flow.mesh.panhead
-run "mesh 1.2x coarser" --set $m.body_size_m=0.009 --set $m.near_size_m=0.03 --set $m.far_size_m=0.225
+run "mesh 1.25x coarser" --set $m.body_size_m=0.0075 --set $m.near_size_m=0.03125 --set $m.far_size_m=0.2375
 run "default"
-run "mesh 1.25x finer" --set $m.body_size_m=0.006 --set $m.near_size_m=0.02 --set $m.far_size_m=0.15
-run "mesh 1.9x finer" --set $m.body_size_m=0.004 --set $m.near_size_m=0.01333 --set $m.far_size_m=0.1
+run "mesh 1.25x finer" --set $m.body_size_m=0.0048 --set $m.near_size_m=0.02 --set $m.far_size_m=0.152
 run "dt 2e-4" --set flow.time.dt_s=2e-4
 run "dt 5e-5" --set flow.time.dt_s=5e-5
 run "inner 2 x 6" --set flow.time.max_inner=2 --set flow.time.krylov_dimension=6

@@ -25,6 +25,7 @@ panto_gtest(unit_tests
   unit/test_keys.cc
   unit/test_case.cc
   unit/test_statistics.cc
+  unit/test_progress.cc
   unit/test_spectrum.cc
   unit/test_io.cc
   unit/test_interpolation.cc

@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <vector>
 
 #include "panto/core/error.h"
 
@@ -20,6 +21,22 @@ Statistics ComputeStatistics(std::span<const double> values) {
   for (double v : values) sq += (v - s.mean) * (v - s.mean);
   s.std = std::sqrt(sq / static_cast<double>(values.size()));
   return s;
+}
+
+double BatchMeansStandardError(std::span<const double> values, int batches) {
+  PANTO_ASSERT(batches >= 2);
+  const size_t per = values.size() / static_cast<size_t>(batches);
+  if (per == 0) return 0.0;
+  std::vector<double> means(static_cast<size_t>(batches), 0.0);
+  for (size_t b = 0; b < means.size(); ++b) {
+    double sum = 0.0;
+    for (size_t k = b * per; k < (b + 1) * per; ++k) sum += values[k];
+    means[b] = sum / static_cast<double>(per);
+  }
+  const Statistics s = ComputeStatistics(means);
+  // The population std of the means, made the sample std (n - 1) of an estimate.
+  const double n = static_cast<double>(batches);
+  return s.std * std::sqrt(n / (n - 1)) / std::sqrt(n);
 }
 
 ContactForceStatistics ComputeContactForceStatistics(std::span<const double> force_n) {

@@ -79,14 +79,15 @@ TEST(FlowBenchmark, PanheadPlungeDampingConverges) {
 namespace panto::flow {
 namespace {
 
-// The fixed panhead in the open air (data/cases/flow_panhead_open_360.yaml), 0.4 s of flow with
-// statistics over the last 0.35 s (the mean lift of a 0.15 s window scatters by about 0.02 m^2
-// times q between runs): drag and mean lift over the dynamic pressure (m^2).
+// The fixed panhead in the open air (data/cases/flow_panhead_open_360.yaml), `end_s` of flow
+// with statistics from 0.05 s: drag and mean lift over the dynamic pressure (m^2), with the
+// standard errors of those means (ten batch means): the sampling uncertainty of a run.
 struct PanheadMeans {
-  double drag_over_q, lift_over_q, strip_lift_std_n, bracket_lift_std_n;
+  double drag_over_q, lift_over_q, drag_error_over_q, lift_error_over_q;
 };
-PanheadMeans RunPanhead(const std::vector<std::string>& extra) {
-  std::vector<std::string> overrides = {"flow.output.fields_every_s=0", "flow.time.end_time_s=0.4",
+PanheadMeans RunPanhead(const std::vector<std::string>& extra, double end_s = 0.4) {
+  std::vector<std::string> overrides = {"flow.output.fields_every_s=0",
+                                        "flow.time.end_time_s=" + std::to_string(end_s),
                                         "flow.output.statistics_start_s=0.05"};
   overrides.insert(overrides.end(), extra.begin(), extra.end());
   const FlowCase c =
@@ -101,7 +102,8 @@ PanheadMeans RunPanhead(const std::vector<std::string>& extra) {
   std::filesystem::remove_all(dir);
   return {p["drag_panhead_n"]["mean"].get<double>() / q,
           p["lift_panhead_n"]["mean"].get<double>() / q,
-          p["lift_strip_support_n"]["std"].get<double>(), p["lift_bracket_n"]["std"].get<double>()};
+          p["drag_panhead_n"]["mean_std_error"].get<double>() / q,
+          p["lift_panhead_n"]["mean_std_error"].get<double>() / q};
 }
 
 // The first and last of three runs against the middle one (360 km/h): drag/q within 5 % and
@@ -122,21 +124,26 @@ void ExpectTheMiddlesForces(const PanheadMeans (&m)[3], const double (&speeds)[3
 }
 
 // A bluff body's forces scale with the dynamic pressure: from 300 to 420 km/h (Reynolds number
-// and Mach number change by 40 %) drag/q and lift/q stay put.
+// and Mach number change by 40 %) drag/q and lift/q stay put. Windows of 0.95 s: over 0.35 s
+// the drag's mean has a standard error of about 1.5 %, too close to the 5 % tolerance.
 TEST(FlowBenchmark, PanheadForcesScaleWithTheDynamicPressure) {
   const double speeds[3] = {83.333, 100.0, 116.667};
   PanheadMeans m[3];
   for (int k = 0; k < 3; ++k) {
-    m[k] = RunPanhead({"flow.freestream.velocity_mps=" + std::to_string(speeds[k])});
-    std::printf("panhead at %.0f km/h: drag/q %.4f m^2, lift/q %.4f m^2\n", speeds[k] * 3.6,
-                m[k].drag_over_q, m[k].lift_over_q);
+    m[k] = RunPanhead({"flow.freestream.velocity_mps=" + std::to_string(speeds[k])}, 1.0);
+    std::printf(
+        "panhead at %.0f km/h: drag/q %.4f +- %.4f m^2, lift/q %.4f +- %.4f m^2 (standard "
+        "errors)\n",
+        speeds[k] * 3.6, m[k].drag_over_q, m[k].drag_error_over_q, m[k].lift_over_q,
+        m[k].lift_error_over_q);
   }
   ExpectTheMiddlesForces(m, speeds, "");
 }
 
 // The bluff-body property itself, at one Mach number: the viscosity scaled so that the 360 km/h
 // stream has the Reynolds numbers of 300, 360 and 420 km/h (constant law, mu = mu(288.15 K)
-// times 100 m/s over the speed whose Reynolds number is meant). Measured (0.35 s windows):
+// times 100 m/s over the speed whose Reynolds number is meant). Measured on the earlier 7.5 mm
+// body cells (0.35 s windows; not yet repeated on the 6 mm default):
 // drag/q 0.2693, 0.2678, 0.2747 m^2 and lift/q -0.0152, -0.0075, -0.0053 m^2 at the Reynolds
 // numbers of 300, 360 and 420 km/h. Changing the Mach number instead (the same stream 73 K colder,
 // so the Mach number of 420 km/h at the Reynolds number of 360 km/h) moves lift/q to -0.052 m^2, as

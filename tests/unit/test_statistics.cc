@@ -1,6 +1,7 @@
 // Statistics on hand-computed signals; the EN 50367 limits.
 #include <gtest/gtest.h>
 
+#include <cmath>
 #include <vector>
 
 #include "panto/core/statistics.h"
@@ -21,6 +22,31 @@ TEST(Statistics, NoCancellationOnALargeMean) {
   std::vector<double> x;
   for (int i = 0; i < 1000; ++i) x.push_back(1e9 + (i % 2 ? 1.0 : -1.0));
   EXPECT_NEAR(ComputeStatistics(x).std, 1.0, 1e-6);
+}
+
+TEST(Statistics, BatchMeansStandardErrorHandComputed) {
+  // Ten batches of three samples whose means are 0, 1, ..., 9 (sample std 3.0277), and two
+  // samples that fill no batch and are left out.
+  std::vector<double> x;
+  for (int b = 0; b < 10; ++b)
+    for (double d : {-1.0, 0.0, 1.0}) x.push_back(b + d);
+  x.push_back(1e6);
+  x.push_back(1e6);
+  EXPECT_NEAR(BatchMeansStandardError(x), std::sqrt(55.0 / 6.0) / std::sqrt(10.0), 1e-12);
+  // A record shorter than the batch count has no estimate.
+  EXPECT_EQ(BatchMeansStandardError(std::vector<double>{1.0, 2.0}), 0.0);
+}
+
+TEST(Statistics, BatchMeansSeeTheCorrelationThatAPlainStandardErrorMisses) {
+  // A sine of 50 periods: batches of whole periods have equal means, so the error is round-off,
+  // while std / sqrt(n) would claim 0.707 / sqrt(5000) = 0.01.
+  std::vector<double> x(5000);
+  for (size_t k = 0; k < x.size(); ++k) x[k] = std::sin(2 * M_PI * static_cast<double>(k) / 100.0);
+  EXPECT_LT(BatchMeansStandardError(x), 1e-12);
+  // A slow drift over the record, which the batch means do see: a ramp 0..1 has batch means
+  // 0.05, 0.15, ..., 0.95 and an error of 0.0957.
+  for (size_t k = 0; k < x.size(); ++k) x[k] = (static_cast<double>(k) + 0.5) / static_cast<double>(x.size());
+  EXPECT_NEAR(BatchMeansStandardError(x), std::sqrt(55.0 / 6.0) / 10.0 / std::sqrt(10.0), 1e-9);
 }
 
 TEST(ContactForceStatistics, StatisticalExtremesAndLoss) {

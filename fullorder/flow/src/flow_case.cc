@@ -316,7 +316,10 @@ namespace {
 
 nlohmann::json SignalStatistics(const std::vector<double>& x) {
   const Statistics s = ComputeStatistics(x);
+  // The mean's standard error by ten batch means: how far a longer run's mean may move, which
+  // says whether two runs' means differ by more than their sampling.
   return {{"mean", s.mean},
+          {"mean_std_error", BatchMeansStandardError(x)},
           {"std", s.std},
           {"max", s.max},
           {"min", s.min},

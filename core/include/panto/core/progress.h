@@ -16,10 +16,18 @@ class Progress {
   // Ends the line if anything was printed.
   void Finish();
 
+  // Seconds left, from the rate of progress since this process started: `start_done` is the
+  // progress at that moment (non-zero for a resumed run, whose earlier part took no time here).
+  static double Remaining(double elapsed_s, double start_done, double done, double total);
+  // "42.0 s", "12 min 05 s" or "1 h 02 min": long runs are read in minutes, not seconds.
+  static std::string FormatDuration(double seconds);
+
  private:
   std::string label_;
   double total_;
   double quiet_s_, interval_s_;
+  double start_done_ = 0.0;
+  bool started_ = false;
   std::chrono::steady_clock::time_point start_, last_;
   bool printed_ = false;
   bool tty_ = false;

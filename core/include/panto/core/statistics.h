@@ -16,6 +16,14 @@ struct Statistics {
 // Precondition: `values` is not empty.
 Statistics ComputeStatistics(std::span<const double> values);
 
+// Standard error of the mean of a correlated record by batch means: the record is cut into
+// `batches` consecutive equal batches (the last samples that do not fill one are left out),
+// and the error is the sample std of the batch means over sqrt(batches). Honest for a
+// signal whose correlation time is well below a batch, such as a shed-vortex lift over many
+// periods; a plain std / sqrt(n) would claim far too small an error. Returns 0 for fewer
+// samples than batches. Precondition: batches >= 2.
+double BatchMeansStandardError(std::span<const double> values, int batches = 10);
+
 // The contact-force statistics of EN 50317/50318 practice: the statistical extremes mean +- 3
 // sigma, and the share of samples in which the strip has lost contact (force <= 0).
 struct ContactForceStatistics {

@@ -49,7 +49,10 @@ struct PanheadMeshOptions {
   double upstream_m = 1.0;         // inlet distance ahead of the midpoint between the strips
   double downstream_m = 3.0;       // outlet distance behind it
   double top_m = 3.0;              // height of the top boundary above the roof
-  double body_size_m = 0.0075;     // cell length along the bodies' surfaces
+  // Cell length along the bodies' surfaces. 6 mm, not 7.5: at the tunnel cases' Mach numbers
+  // 7.5 mm cells put the bracket's flow in a downforce state that finer meshes do not have
+  // (docs/design_notes.md).
+  double body_size_m = 0.006;
   int layers = 4;                  // quadrilateral layers round each body, >= 1
   double ring_thickness_m = 0.01;  // thickness of each body's quadrilateral ring
   double layer_growth = 1.0;       // ratio of successive layer thicknesses, in [1, 2]
