@@ -17,6 +17,7 @@ case_file="$here/data/cases/flow_panhead_open_360.yaml"
 run() {  # name, overrides...
   local name=$1; shift
   if [ -n "${ONLY:-}" ] && ! [[ $name =~ $ONLY ]]; then return 0; fi
+  ran=$((ran + 1))
   local t0=$(date +%s.%N)
   "$build/apps/panto" flow "$case_file" --out "$out/$name" --quiet --set flow.output.fields_every_s=0 \
     --set flow.time.end_time_s="$end" --set flow.output.statistics_start_s="$start" "$@" >/dev/null
@@ -43,6 +44,7 @@ PY
 echo "| run | cells | dt (s) | strip+support lift mean | std | bracket lift mean | std | its mean's std error | panhead lift mean | std | panhead drag mean (N) | drag / q (m^2) | lift / q (m^2) | strip lift peak (Hz) | wall (s) |"
 echo "|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|"
 m=flow.mesh.panhead
+ran=0
 run "mesh 1.25x coarser" --set $m.body_size_m=0.0075 --set $m.near_size_m=0.03125 --set $m.far_size_m=0.2375
 run "default"
 run "mesh 1.25x finer" --set $m.body_size_m=0.0048 --set $m.near_size_m=0.02 --set $m.far_size_m=0.152
@@ -52,3 +54,4 @@ run "inner 2 x 6" --set flow.time.max_inner=2 --set flow.time.krylov_dimension=6
 run "inner 4 x 10" --set flow.time.max_inner=4 --set flow.time.krylov_dimension=10 --set flow.time.inner_tolerance=0.01
 run "300 km/h" --set flow.freestream.velocity_mps=83.333
 run "420 km/h" --set flow.freestream.velocity_mps=116.667
+[ "$ran" -gt 0 ] || { echo "panhead_refinement.sh: ONLY='${ONLY:-}' matches no run name" >&2; exit 1; }
