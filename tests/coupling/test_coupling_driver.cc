@@ -38,6 +38,25 @@ TEST(TwoMassChain, TightCouplingWithLinearInterfaceDataIsSecondOrder) {
   EXPECT_GE(order, 1.9);
 }
 
+// The structure predictor starts a window from the second partition advanced with the forces
+// extrapolated, so its first pass already carries the window's own dynamics: fewer passes to
+// the same tolerance than with the motion extrapolated, and the same solution: the coupling's
+// error stays far below the time discretisation's (1.6e-3 at 200 windows).
+TEST(TwoMassChain, StructurePredictorNeedsFewerPassesForTheSameSolution) {
+  double structure = 0, extrapolation = 0;
+  const double tol = 1e-5;
+  const double es =
+      TwoMassChainError(CouplingMode::kTight, 200, &structure, CouplingPredictor::kStructure, tol);
+  const double ee = TwoMassChainError(CouplingMode::kTight, 200, &extrapolation,
+                                      CouplingPredictor::kExtrapolation, tol);
+  std::printf(
+      "passes per window at tolerance %g: structure %.2f, extrapolation %.2f; errors %.6e and "
+      "%.6e (expected: fewer passes, errors equal to 1 %%)\n",
+      tol, structure, extrapolation, es, ee);
+  EXPECT_LT(structure, extrapolation - 0.5);
+  EXPECT_NEAR(es, ee, 1e-2 * ee);
+}
+
 int IterationsToRoot(AccelerationKind kind, const Eigen::MatrixXd& a, const Eigen::VectorXd& b,
                      double tolerance, int cap, double* error) {
   AccelerationOptions options;

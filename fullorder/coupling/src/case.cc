@@ -56,6 +56,9 @@ void BindCouplingKeys(KeySchema& schema, CouplingCaseOptions* o) {
               "tight: relative interface residual of the motion that ends a window's iterations");
   schema.Integer("coupling.max_iterations", &o->driver.max_iterations, Range::AtLeast(1),
                  "tight: iteration cap per window (windows that reach it are counted)");
+  schema.Choice("coupling.predictor", &o->driver.predictor, CouplingPredictorNames(),
+                "tight: a window's first motion: structure (the pantograph advanced with the "
+                "forces extrapolated) or extrapolation (the motion extrapolated)");
   schema.Choice("coupling.acceleration", &o->driver.acceleration.kind, AccelerationNames(),
                 "tight: constant (relaxation), aitken or iqn_ils (interface quasi-Newton)");
   schema.Real("coupling.relaxation", &o->driver.acceleration.relaxation, "",

@@ -261,6 +261,7 @@ void WriteCheckpoint(const std::string& path, const Case& c, const CoupledState&
   // The driver.
   const CouplingDriver::State d = s.driver->state();
   h5.WriteVector("/driver/motion_previous", ToVector(d.motion_previous));
+  h5.WriteVector("/driver/force_previous", ToVector(d.force_previous));
   const CouplingCounters& k = d.counters;
   h5.WriteVector("/driver/scalars",
                  {d.has_previous ? 1.0 : 0.0, static_cast<double>(k.windows),
@@ -346,6 +347,7 @@ void ReadCheckpoint(const std::string& path, CoupledState* s) {
 
   CouplingDriver::State d;
   d.motion_previous = ToEigen(ReadHdf5Vector(path, "/driver/motion_previous"));
+  d.force_previous = ToEigen(ReadHdf5Vector(path, "/driver/force_previous"));
   const auto ds = ReadHdf5Vector(path, "/driver/scalars");
   PANTO_CHECK(ds.size() == 10, path, ": /driver/scalars has ", ds.size(), " values, not 10");
   d.has_previous = ds[0] != 0;
@@ -554,6 +556,7 @@ CoupledPassageResult RunCoupledPassage(const Case& c, const PassageModels& model
   result.coupling = {
       {"mode", NameOf(CouplingModeNames(), co.driver.mode)},
       {"acceleration", NameOf(AccelerationNames(), co.driver.acceleration.kind)},
+      {"predictor", NameOf(CouplingPredictorNames(), co.driver.predictor)},
       {"window_s", window},
       {"tolerance", co.driver.tolerance},
       {"max_iterations_allowed", co.driver.max_iterations},

@@ -13,6 +13,13 @@ const EnumNames<CouplingMode>& CouplingModeNames() {
   return names;
 }
 
+const EnumNames<CouplingPredictor>& CouplingPredictorNames() {
+  static const EnumNames<CouplingPredictor> names = {
+      {CouplingPredictor::kStructure, "structure"},
+      {CouplingPredictor::kExtrapolation, "extrapolation"}};
+  return names;
+}
+
 bool CouplingOptions::IsValid(std::string* error) const {
   if (!(window_s > 0.0)) {
     *error = "coupling.window_s = " + FormatReal(window_s) + ": must be > 0";
@@ -66,6 +73,7 @@ WindowReport CouplingDriver::AdvanceLoose(double t0, double t1) {
   structure_->Accept();
   flow_->Accept();
   motion_previous_ = motion0;
+  force_previous_ = force0;
   has_previous_ = true;
   return {t1, 1, 0.0, true};
 }
@@ -75,7 +83,12 @@ WindowReport CouplingDriver::AdvanceTight(double t0, double t1) {
   const Eigen::VectorXd force0 = flow_->AcceptedOutput();
   // Unknowns in scaled form: x = motion / scale.
   Eigen::VectorXd x = motion0.cwiseQuotient(scale_);
-  if (has_previous_) x += x - motion_previous_.cwiseQuotient(scale_);
+  if (has_previous_ && options_.predictor == CouplingPredictor::kStructure) {
+    const Eigen::VectorXd force1_guess = 2.0 * force0 - force_previous_;
+    x = structure_->Advance(t0, t1, force0, force1_guess).cwiseQuotient(scale_);
+  } else if (has_previous_) {
+    x += x - motion_previous_.cwiseQuotient(scale_);
+  }
   accelerator_.BeginWindow();
   WindowReport report;
   report.t_end_s = t1;
@@ -95,16 +108,18 @@ WindowReport CouplingDriver::AdvanceTight(double t0, double t1) {
   flow_->Accept();
   structure_->Accept();
   motion_previous_ = motion0;
+  force_previous_ = force0;
   has_previous_ = true;
   return report;
 }
 
 CouplingDriver::State CouplingDriver::state() const {
-  return {motion_previous_, has_previous_, accelerator_.state(), counters_};
+  return {motion_previous_, force_previous_, has_previous_, accelerator_.state(), counters_};
 }
 
 void CouplingDriver::set_state(const State& s) {
   motion_previous_ = s.motion_previous;
+  force_previous_ = s.force_previous;
   has_previous_ = s.has_previous;
   accelerator_.set_state(s.accelerator);
   counters_ = s.counters;

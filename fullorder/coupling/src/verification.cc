@@ -382,12 +382,14 @@ std::vector<std::string> LowSpeedCoupledOverrides(double distance, double window
   return o;
 }
 
-double TwoMassChainError(CouplingMode mode, int windows, double* mean_iterations) {
+double TwoMassChainError(CouplingMode mode, int windows, double* mean_iterations,
+                         CouplingPredictor predictor, double tolerance) {
   const double k1 = 4 * kPi * kPi, k2 = 16 * kPi * kPi, k3 = 4 * kPi * kPi;
   MassPartition mass1(k1, k2, 1.0), mass2(k3, k2, 0.0);
   CouplingOptions options;
   options.mode = mode;
-  options.tolerance = 1e-12;
+  options.predictor = predictor;
+  options.tolerance = tolerance;
   options.max_iterations = 50;
   options.acceleration.kind = AccelerationKind::kIqnIls;
   CouplingDriver driver(&mass1, &mass2, Eigen::VectorXd::Ones(1), options);

@@ -8,7 +8,7 @@
 //   tight  iterates the window: x -> flow -> pantograph -> H(x) until the interface residual
 //          |H(x) - x| meets `tolerance` relative to |H(x)| (both divided by the interface
 //          scales), or `max_iterations` is reached; the next x comes from the accelerator.
-//          The first x of a window is extrapolated linearly from the last two windows.
+//          The first x of a window is the predictor's (`CouplingPredictor`).
 //   loose  one pass per window with lagged forces: the pantograph with the forces of the
 //          window's start held constant, then the flow with the new motion (first order).
 //
@@ -44,11 +44,25 @@ class CoupledPartition {
 enum class CouplingMode { kTight, kLoose };
 const EnumNames<CouplingMode>& CouplingModeNames();
 
+// Where a tight window's iterations start.
+//   structure      the pantograph advanced over the window with the forces extrapolated
+//                  linearly from the last two windows. The pantograph is cheap beside the
+//                  flow, and its motion then carries the window's own dynamics (contact,
+//                  droppers, the strip's response to the shedding); what is left to iterate
+//                  away is the forces' extrapolation error after the pantograph's inertia has
+//                  filtered it. On the paper's tunnel case the first pass's residual is 2.6
+//                  times smaller than with the motion extrapolated (docs/verification.md).
+//   extrapolation  the motion itself extrapolated linearly from the last two windows; its
+//                  error is the motion's second difference over a window.
+enum class CouplingPredictor { kStructure, kExtrapolation };
+const EnumNames<CouplingPredictor>& CouplingPredictorNames();
+
 struct CouplingOptions {
   CouplingMode mode = CouplingMode::kTight;
   double window_s = 1e-4;   // coupling window; the flow's step divides it, > 0
   double tolerance = 1e-3;  // tight: relative interface residual, in (0, 1)
   int max_iterations = 20;  // tight: iterations per window, >= 1
+  CouplingPredictor predictor = CouplingPredictor::kStructure;  // tight: a window's first x
   AccelerationOptions acceleration;
   bool IsValid(std::string* error) const;
 };
@@ -90,6 +104,7 @@ class CouplingDriver {
   // What a checkpoint needs to continue bit for bit.
   struct State {
     Eigen::VectorXd motion_previous;  // the motion one window back (extrapolation)
+    Eigen::VectorXd force_previous;   // the forces one window back (structure predictor)
     bool has_previous = false;
     InterfaceAccelerator::State accelerator;
     CouplingCounters counters;
@@ -107,6 +122,7 @@ class CouplingDriver {
   CouplingOptions options_;
   InterfaceAccelerator accelerator_;
   Eigen::VectorXd motion_previous_;
+  Eigen::VectorXd force_previous_;
   bool has_previous_ = false;
   CouplingCounters counters_;
 };

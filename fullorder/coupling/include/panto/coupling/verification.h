@@ -36,7 +36,9 @@ CheckResult RunVerificationCheck(const VerificationCheck& check);
 // The largest error of u1 over t in (0, 1] against u1 = (cos 2 pi t + cos 6 pi t) / 2 for two
 // unit masses in a chain of springs 4 pi^2, 16 pi^2, 4 pi^2 (u1(0) = 1, u2(0) = 0, at rest),
 // split at the middle spring into two partitions coupled by `mode` over `windows` windows.
-double TwoMassChainError(CouplingMode mode, int windows, double* mean_iterations = nullptr);
+double TwoMassChainError(CouplingMode mode, int windows, double* mean_iterations = nullptr,
+                         CouplingPredictor predictor = CouplingPredictor::kStructure,
+                         double tolerance = 1e-12);
 
 // A dense n x n matrix without structure shifted by -1.6 I: x = A x + b diverges under plain
 // iteration (for the accelerators' checks).
