@@ -1,0 +1,98 @@
+#!/usr/bin/env bash
+# The paper's seven cases with the full-order solver (run.aero_model: cfd), and panto report of
+# them beside Tables 1-5: docs/paper_comparison.md's "full-order rows".
+#
+#   Table 1 (open air, 360 km/h): the two-way coupled run (coupled_open_360), the same
+#     pantograph with that run's lift fed back as known loads (aero_model: prescribed), and no
+#     wind loads (open_air_360_no_wind with the paper's 162.42 N static uplift);
+#   Tables 2-5 (the 480 m, 70 m² tunnel): coupled_tunnel_{360,420}[_vibration].
+#
+# Usage: bash scripts/paper_full_order.sh [OUT]       (OUT default out/full_order)
+#   ONLY=REGEX  run only the cases whose name matches (the report takes every finished one)
+#   JOBS=2      two coupled runs at a time, each pinned to its own core with one flow thread:
+#               on two cores that passes more windows per hour than one run on two threads.
+# A full-order run takes one to two hours (bench/time_coupled_passage.sh times one). A case
+# whose OUT/NAME/summary.json says success is not run again; one with a checkpoint is resumed
+# (panto run --resume), so a killed script continues where it stopped.
+set -eu
+here=$(cd "$(dirname "$0")/.." && pwd)
+out=${1:-$here/out/full_order}
+only=${ONLY:-.}
+jobs=${JOBS:-1}
+panto=$here/build/apps/panto
+cases=$here/data/cases
+[ -x "$panto" ] || { echo "build first: bash scripts/build.sh" >&2; exit 1; }
+[ "$jobs" = 1 ] || [ "$jobs" = 2 ] || { echo "JOBS=$jobs: must be 1 or 2" >&2; exit 1; }
+mkdir -p "$out"
+
+finished() { grep -q '"status": *"success"' "$1/summary.json" 2>/dev/null; }
+
+# Runs one case into OUT/NAME (or resumes it), logging to OUT/NAME.log. $1 the name, $2 the
+# core to pin to ("" for none), the rest extra arguments of panto run.
+run_case() {
+  local name=$1 core=$2
+  shift 2
+  local dir=$out/$name pin=()
+  [ -n "$core" ] && pin=(taskset -c "$core")
+  if finished "$dir"; then
+    echo "$name: finished before, kept"
+    return 0
+  fi
+  if [ -f "$dir/checkpoint.h5" ]; then
+    echo "$name: resuming from $dir/checkpoint.h5"
+    "${pin[@]}" "$panto" run --resume "$dir" --quiet >>"$out/$name.log" 2>&1
+  else
+    echo "$name: running"
+    "${pin[@]}" "$panto" run "$@" --quiet --out "$dir" >"$out/$name.log" 2>&1
+  fi || { echo "$name: failed, see $out/$name.log" >&2; return 1; }
+  echo "$name: done"
+}
+
+coupled=(coupled_open_360 coupled_tunnel_360 coupled_tunnel_360_vibration coupled_tunnel_420
+         coupled_tunnel_420_vibration)
+selected=()
+for name in "${coupled[@]}"; do
+  [[ $name =~ $only ]] && selected+=("$name")
+done
+
+status=0
+if [ "$jobs" = 1 ]; then
+  for name in "${selected[@]}"; do run_case "$name" "" "$cases/$name.yaml" || status=1; done
+else
+  # Two queues, one per core.
+  for core in 0 1; do
+    (
+      export OMP_WAIT_POLICY=passive  # the other core's run is not this one's to spin for
+      s=0
+      for ((i = core; i < ${#selected[@]}; i += 2)); do
+        run_case "${selected[i]}" "$core" "$cases/${selected[i]}.yaml" || s=1
+      done
+      exit $s
+    ) &
+  done
+  for core in 0 1; do wait -n || status=1; done
+fi
+
+# Table 1's other two rows: cheap (no flow), run whenever the two-way run has finished.
+if finished "$out/coupled_open_360"; then
+  if [[ known_loads_360 =~ $only ]]; then
+    # The known loads are the two-way run's lift as written in its time series (every
+    # run.output_dt_s), linear in between.
+    run_case known_loads_360 "" "$cases/coupled_open_360.yaml" --set run.aero_model=prescribed \
+      --set aero.prescribed_file="$out/coupled_open_360/timeseries.csv" || status=1
+  fi
+fi
+if [[ no_wind_360 =~ $only ]]; then
+  run_case no_wind_360 "" "$cases/open_air_360_no_wind.yaml" --set run.stats_skip_m=20 \
+    --set pantograph.static_uplift_n=162.42 || status=1
+fi
+
+dirs=()
+for name in "${coupled[@]}" known_loads_360 no_wind_360; do
+  finished "$out/$name" && dirs+=("$out/$name")
+done
+if [ ${#dirs[@]} -gt 0 ]; then
+  "$panto" report "${dirs[@]}" --out "$out/paper_comparison.md" >/dev/null || status=1
+  echo "report: $out/paper_comparison.md (${#dirs[@]} runs)"
+fi
+exit $status
