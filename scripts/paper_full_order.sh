@@ -9,9 +9,9 @@
 #
 # Usage: bash scripts/paper_full_order.sh [OUT]       (OUT default out/full_order)
 #   ONLY=REGEX  run only the cases whose name matches (the report takes every finished one)
-#   JOBS=2      two coupled runs at a time, each pinned to its own core with one flow thread:
-#               on two cores that passes more windows per hour than one run on two threads.
-# A full-order run takes one to two hours (bench/time_coupled_passage.sh times one). A case
+#   JOBS=2      two coupled runs at a time, each pinned to its own core with one flow thread
+#               (JOBS=1, the default: one at a time on every core).
+# A full-order run takes hours (bench/time_coupled_passage.sh times one). A case
 # whose OUT/NAME/summary.json says success is not run again; one with a checkpoint is resumed
 # (panto run --resume), so a killed script continues where it stopped.
 set -eu
