@@ -188,6 +188,45 @@ TEST(PaperReport, TableOneRowsGiveThePapersErrorsAgainstTheMeasurement) {
   fs::remove_all(root);
 }
 
+// Figures 7-8: the peaks of psd.csv and the ranges of phase.csv, read back from a run whose
+// spectra have their largest values at known bins; a run without them gives "-".
+TEST(PaperReport, SpectraPeaksAndPhaseRangesComeFromTheRunsFiles) {
+  const YAML::Node paper =
+      ParseYaml(ReadDataFile("reference/paper_tables.yaml"), "paper_tables.yaml");
+  const std::string root = Scratch("spectra");
+  const std::string with = root + "/with", without = root + "/without";
+  WriteSummary(with, PaperRowAsRun(paper, "no_disp_360"));
+  WriteSummary(without, PaperRowAsRun(paper, "no_disp_420"));
+  {
+    // Bins every 0.5 Hz to 400 Hz. The contact force peaks at 10.5 Hz, the displacement at
+    // 0.5 Hz (below the band) and at 2 Hz, the acceleration at 12 Hz in the band and at 300 Hz.
+    std::ofstream psd(with + "/psd.csv");
+    psd << "frequency_hz,contact_force_n2_per_hz,strip_displacement_m2_per_hz,"
+           "strip_acceleration_m2_per_s4_per_hz,lift_panhead_n2_per_hz\n";
+    for (int i = 0; i <= 800; ++i) {
+      const double f = 0.5 * i;
+      psd << f << "," << (f == 10.5 ? 50.0 : 1.0) << ","
+          << (f == 0.5 ? 9.0 : f == 2.0 ? 5.0 : 1.0) << ","
+          << (f == 12.0 ? 7.0 : f == 300.0 ? 70.0 : 1.0) << ",1\n";
+    }
+    std::ofstream phase(with + "/phase.csv");
+    phase << "time_s,position_m,strip_displacement_m,strip_velocity_mps\n"
+          << "0.2,20,0.01,-0.5\n0.3,30,-0.002,0.25\n0.4,40,0.03,0.75\n";
+  }
+  const std::string report = PaperComparisonReport({with, without});
+  const auto at = report.find("## Figures 7-8");
+  ASSERT_NE(at, std::string::npos);
+  const std::string section = report.substr(at);
+  EXPECT_NE(section.find("| no vibration, 360 km/h | panto | 10.50 | 2.00 | 12.00 | 300.0 | "
+                         "-0.00200 to 0.03000 | -0.500 to 0.750 |"),
+            std::string::npos)
+      << section;
+  EXPECT_NE(section.find("| no vibration, 420 km/h | panto | - | - | - | - | - | - |"),
+            std::string::npos)
+      << section;
+  fs::remove_all(root);
+}
+
 TEST(PaperReport, BadRunDirectoriesAreRefusedByName) {
   const std::string root = Scratch("bad");
   auto expect_error = [](const std::vector<std::string>& dirs, const std::string& needle) {

@@ -1,5 +1,6 @@
 #include "panto/coupling/paper_report.h"
 
+#include <algorithm>
 #include <array>
 #include <cmath>
 #include <cstdio>
@@ -10,6 +11,7 @@
 
 #include "panto/core/case_file.h"
 #include "panto/core/error.h"
+#include "panto/core/io.h"
 #include "panto/core/statistics.h"
 
 namespace panto {
@@ -225,6 +227,68 @@ std::string Tables2To5Sections(const Runs& runs, const Signals& signals, const Y
   return out;
 }
 
+// The frequency of the largest value of `column` of a psd.csv in [lo, hi] Hz (NaN if the
+// band holds no bin).
+double PeakFrequency(const Table& psd, const std::string& column, double lo, double hi,
+                     const std::string& source) {
+  const std::vector<double>& f = psd.Column("frequency_hz", source);
+  const std::vector<double>& p = psd.Column(column, source);
+  double best = -1, at = std::nan("");
+  for (size_t i = 0; i < f.size(); ++i)
+    if (f[i] >= lo && f[i] <= hi && p[i] > best) best = p[i], at = f[i];
+  return at;
+}
+
+std::string Range(const std::vector<double>& v, const char* format) {
+  if (v.empty()) return "-";
+  const auto [lo, hi] = std::minmax_element(v.begin(), v.end());
+  return Number(*lo, format) + " to " + Number(*hi, format);
+}
+
+// Figures 7-8: what the paper's text says of its spectra (section 4.2) and phase diagrams
+// (4.3), beside the same readings of each tunnel run's psd.csv and phase.csv.
+std::string Figures7And8Section(const Runs& runs) {
+  std::string out =
+      "\n## Figures 7-8: spectra and phase diagrams of the strip\n\n"
+      "The paper describes its spectra in words (section 4.2): the contact force's basic\n"
+      "frequency is 2.11 Hz, the strip displacement's largest PSD is near 1.75 Hz and the strip\n"
+      "acceleration's near 10.50 Hz, which is the passing frequency of eq. 2's 9.5 m stiffness\n"
+      "wavelength at 100 m/s (10.53 Hz). panto's columns are the frequency of each PSD's largest\n"
+      "value between 1 and 50 Hz (psd.csv, Welch, bins of its resolution), the acceleration's\n"
+      "largest value at any frequency, and the ranges of the phase diagram (phase.csv:\n"
+      "displacement against velocity over the statistics window). Of the phase diagrams the\n"
+      "paper says (section 4.3) that car-body vibration and 420 km/h extend them to the left,\n"
+      "to lower displacements, and that at 420 km/h the displacement becomes negative.\n\n"
+      "| row | | contact force peak (Hz) | displacement peak (Hz) | acceleration peak (Hz) | "
+      "acceleration peak, all frequencies (Hz) | displacement range (m) | velocity range (m/s) "
+      "|\n|---|---|---|---|---|---|---|---|\n";
+  out += "| all four cases | paper | 2.11 (basic) | 1.75 | 10.50 | - | - | - |\n";
+  for (const char* row : kRows) {
+    if (!runs.count(row)) continue;
+    const std::string dir = runs.at(row).dir;
+    const std::string psd_path = (std::filesystem::path(dir) / "psd.csv").string();
+    const std::string phase_path = (std::filesystem::path(dir) / "phase.csv").string();
+    std::string cells[6] = {"-", "-", "-", "-", "-", "-"};
+    if (std::filesystem::exists(psd_path)) {
+      const Table psd = ReadCsv(psd_path);
+      const char* columns[] = {"contact_force_n2_per_hz", "strip_displacement_m2_per_hz",
+                               "strip_acceleration_m2_per_s4_per_hz"};
+      for (int k = 0; k < 3; ++k)
+        cells[k] = Number(PeakFrequency(psd, columns[k], 1.0, 50.0, psd_path), "%.2f");
+      cells[3] = Number(PeakFrequency(psd, columns[2], 0.0, 1e300, psd_path), "%.1f");
+    }
+    if (std::filesystem::exists(phase_path)) {
+      const Table phase = ReadCsv(phase_path);
+      cells[4] = Range(phase.Column("strip_displacement_m", phase_path), "%.5f");
+      cells[5] = Range(phase.Column("strip_velocity_mps", phase_path), "%.3f");
+    }
+    out += "| " + RowLabel(row) + " | panto";
+    for (const std::string& c : cells) out += " | " + c;
+    out += " |\n";
+  }
+  return out;
+}
+
 }  // namespace
 
 std::string PaperComparisonReport(const std::vector<std::string>& run_dirs) {
@@ -281,7 +345,7 @@ std::string PaperComparisonReport(const std::vector<std::string>& run_dirs) {
              " ran with car-body vibration; the paper's Table 1 runs have none.\n";
   }
   if (open_air) out += Table1Section(runs, signals, paper);
-  if (tunnel) out += Tables2To5Sections(runs, signals, paper);
+  if (tunnel) out += Tables2To5Sections(runs, signals, paper) + Figures7And8Section(runs);
   return out;
 }
 

@@ -2,7 +2,9 @@
 // errors against the fitted measurement and the EN 50367 limits) and Tables 2-5 (lift per body,
 // contact force, strip displacement and acceleration in the tunnel) beside the statistics of
 // panto's runs, with the difference columns computed as the paper computes them: (row - base) /
-// base in per cent, the base being the 360 km/h run without car-body vibration.
+// base in per cent, the base being the 360 km/h run without car-body vibration; and, for the
+// tunnel runs, Figures 7-8 as the paper's text describes them: the spectra's peak frequencies
+// and the phase diagram's ranges (from DIR/psd.csv and DIR/phase.csv, "-" where absent).
 #pragma once
 
 #include <string>
