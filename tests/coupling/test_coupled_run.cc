@@ -98,14 +98,22 @@ TEST(CoupledPassage, ResumeAfterAKillGivesTheSameSeries) {
   const std::string panto = PANTO_BINARY;
   const std::string run = panto + " run " + CoupledCasePath() + " --quiet" + sets;
   ASSERT_EQ(std::system((run + " --out " + whole + " > /dev/null 2>&1").c_str()), 0);
-  const std::string kill_script = "( " + run + " --out " + killed + " > /dev/null 2>&1 & pid=$!; " +
+  // The killed run names its case relative to its working directory and is resumed from
+  // another: the checkpoint must not depend on where the run was started.
+  const fs::path case_path = CoupledCasePath();
+  const std::string relative_run = "cd " + Quote(case_path.parent_path().string()) + " && " +
+                                   panto + " run " + case_path.filename().string() + " --quiet" +
+                                   sets;
+  const std::string kill_script = "( " + relative_run + " --out " + killed +
+                                  " > /dev/null 2>&1 & pid=$!; " +
                                   "while [ ! -f " + killed +
                                   "/checkpoint.h5 ] && kill -0 $pid 2>/dev/null; do sleep 0.02; " +
                                   "done; kill -9 $pid 2>/dev/null; wait $pid 2>/dev/null; exit 0 )";
   ASSERT_EQ(std::system(kill_script.c_str()), 0);
   ASSERT_TRUE(fs::exists(killed + "/checkpoint.h5")) << "no checkpoint was written";
   ASSERT_FALSE(fs::exists(killed + "/summary.json")) << "the run finished before it was killed";
-  ASSERT_EQ(std::system((panto + " run --quiet --resume " + killed + " > /dev/null 2>&1").c_str()),
+  ASSERT_EQ(std::system(("cd / && " + panto + " run --quiet --resume " + killed + " > /dev/null 2>&1")
+                            .c_str()),
             0);
   const SnapshotSet a = ReadSnapshots(whole + "/snapshots.h5");
   const SnapshotSet b = ReadSnapshots(killed + "/snapshots.h5");

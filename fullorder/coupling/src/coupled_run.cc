@@ -217,7 +217,10 @@ struct CoupledState {
 
 void WriteCheckpoint(const std::string& path, const Case& c, const CoupledState& s, double t) {
   Hdf5Writer h5(path);
-  h5.WriteString("/meta/case_source", c.source);
+  // The case file by its absolute path: --resume may run from another working directory.
+  std::error_code ec;
+  const bool is_file = fs::is_regular_file(c.source, ec);
+  h5.WriteString("/meta/case_source", is_file ? fs::absolute(c.source).string() : c.source);
   h5.WriteString("/meta/case_text", c.text);
   h5.WriteString("/meta/case_overrides", JoinLines(c.overrides));
   h5.WriteVector("/meta/time_s", {t});
