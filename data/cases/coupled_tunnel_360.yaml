@@ -5,9 +5,9 @@
 #
 # Expected key output: summary.json's coupling block (windows, iterations per window, none at
 # the cap), the lift on strip+support and bracket from the flow as the pantograph passes the
-# portals, the contact force statistics; snapshots.h5 for the reduced models. About 50 min on
-# two cores for the 800 m (bench/time_coupled_passage.sh); docs/paper_comparison.md sets the
-# whole passage beside the paper's Tables 2-5.
+# portals, the contact force statistics; snapshots.h5 for the reduced models. About 55 min on
+# two cores for the 800 m (projected by bench/time_coupled_passage.sh 20);
+# docs/paper_comparison.md sets the whole passage beside the paper's Tables 2-5.
 run:
   speed_mps: 100.0
   distance_m: 800.0
