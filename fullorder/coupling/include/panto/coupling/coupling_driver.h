@@ -51,7 +51,7 @@ const EnumNames<CouplingMode>& CouplingModeNames();
 //                  droppers, the strip's response to the shedding); what is left to iterate
 //                  away is the forces' extrapolation error after the pantograph's inertia has
 //                  filtered it. On the paper's tunnel case the first pass's residual is 2.6
-//                  times smaller than with the motion extrapolated (docs/verification.md).
+//                  times smaller than with the motion extrapolated (docs/design_notes.md).
 //   extrapolation  the motion itself extrapolated linearly from the last two windows; its
 //                  error is the motion's second difference over a window.
 enum class CouplingPredictor { kStructure, kExtrapolation };
