@@ -54,6 +54,9 @@ selected=()
 for name in "${coupled[@]}"; do
   [[ $name =~ $only ]] && selected+=("$name")
 done
+matches=${#selected[@]}
+for name in known_loads_360 no_wind_360; do [[ $name =~ $only ]] && matches=$((matches + 1)); done
+[ "$matches" -gt 0 ] || { echo "paper_full_order.sh: ONLY='$only' matches no case name" >&2; exit 1; }
 
 status=0
 if [ "$jobs" = 1 ]; then
@@ -81,6 +84,8 @@ if finished "$out/coupled_open_360"; then
     run_case known_loads_360 "" "$cases/coupled_open_360.yaml" --set run.aero_model=prescribed \
       --set aero.prescribed_file="$out/coupled_open_360/timeseries.csv" || status=1
   fi
+elif [[ known_loads_360 =~ $only ]]; then
+  echo "known_loads_360: skipped, it needs $out/coupled_open_360 finished first" >&2
 fi
 if [[ no_wind_360 =~ $only ]]; then
   run_case no_wind_360 "" "$cases/open_air_360_no_wind.yaml" --set run.stats_skip_m=20 \

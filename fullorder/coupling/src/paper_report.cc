@@ -239,7 +239,8 @@ double PeakFrequency(const Table& psd, const std::string& column, double lo, dou
   return at;
 }
 
-std::string Range(const std::vector<double>& v, const char* format) {
+// "lo to hi" of a column, "-" if empty.
+std::string ValueRange(const std::vector<double>& v, const char* format) {
   if (v.empty()) return "-";
   const auto [lo, hi] = std::minmax_element(v.begin(), v.end());
   return Number(*lo, format) + " to " + Number(*hi, format);
@@ -279,8 +280,8 @@ std::string Figures7And8Section(const Runs& runs) {
     }
     if (std::filesystem::exists(phase_path)) {
       const Table phase = ReadCsv(phase_path);
-      cells[4] = Range(phase.Column("strip_displacement_m", phase_path), "%.5f");
-      cells[5] = Range(phase.Column("strip_velocity_mps", phase_path), "%.3f");
+      cells[4] = ValueRange(phase.Column("strip_displacement_m", phase_path), "%.5f");
+      cells[5] = ValueRange(phase.Column("strip_velocity_mps", phase_path), "%.3f");
     }
     out += "| " + RowLabel(row) + " | panto";
     for (const std::string& c : cells) out += " | " + c;
