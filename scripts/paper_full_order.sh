@@ -86,6 +86,7 @@ if finished "$out/coupled_open_360"; then
   fi
 elif [[ known_loads_360 =~ $only ]]; then
   echo "known_loads_360: skipped, it needs $out/coupled_open_360 finished first" >&2
+  status=1
 fi
 if [[ no_wind_360 =~ $only ]]; then
   run_case no_wind_360 "" "$cases/open_air_360_no_wind.yaml" --set run.stats_skip_m=20 \
