@@ -240,6 +240,8 @@ FlowSolver::FlowSolver(const Mesh& mesh, const FlowOptions& options,
   area_n_.assign(nc, 0.0);
   area_nm1_.assign(nc, 0.0);
   gradient_.assign(nc, Mat24::Zero());
+  temperature_.assign(nc, 0.0);
+  temperature_gradient_.assign(nc, Vec2::Zero());
   spectral_.assign(nf, 0.0);
   spectral_sum_.assign(nc, 0.0);
   spectral_boundary_.assign(nc, 0.0);
@@ -248,7 +250,7 @@ FlowSolver::FlowSolver(const Mesh& mesh, const FlowOptions& options,
   norm_terms_.assign(nc, 0.0);
   limiter_.setOnes();
 
-  ComputeLsqMatrices();
+  ComputeGeometryTerms();
 
   // Greedy colouring: no two cells sharing a face have the same colour, so each colour's cells
   // can be swept in parallel with the result of a sequential sweep in colour order.
@@ -283,24 +285,40 @@ FlowSolver::FlowSolver(const Mesh& mesh, const FlowOptions& options,
                           .cwiseAbs2();
 }
 
-void FlowSolver::ComputeLsqMatrices() {
+void FlowSolver::ComputeGeometryTerms() {
   // Least-squares gradient matrices, inverse-distance-squared weights (robust on the stretched
-  // cells of boundary layers); boundary faces take part with their face-centre values.
-  const int nc = mesh_.num_cells();
+  // cells of boundary layers); boundary faces take part with their face-centre values. The
+  // weights d / |d|^2 of each cell's faces and the centroid-to-centroid direction of each face
+  // are kept: they change only when the mesh moves, and every residual evaluation uses them.
+  const int nc = mesh_.num_cells(), nf = mesh_.num_faces();
   lsq_inverse_.resize(nc);
+  lsq_weight_.resize(mesh_.cell_faces_begin(nc - 1) - mesh_.cell_faces_begin(0) +
+                     mesh_.cell_face_count(nc - 1));
   for (int c = 0; c < nc; ++c) {
     Eigen::Matrix2d a = Eigen::Matrix2d::Zero();
+    const int slot0 = static_cast<int>(mesh_.cell_faces_begin(c) - mesh_.cell_faces_begin(0));
     for (int k = 0; k < mesh_.cell_face_count(c); ++k) {
       const Face& f = mesh_.face(mesh_.cell_faces_begin(c)[k]);
       const Vec2 d = f.boundary()  ? f.from_left
                      : f.left == c ? Vec2(f.from_left - f.from_right)
                                    : Vec2(f.from_right - f.from_left);
       a += d * d.transpose() / d.squaredNorm();
+      lsq_weight_[slot0 + k] = d / d.squaredNorm();
     }
     PANTO_CHECK(std::abs(a.determinant()) > 1e-12,
                 mesh_.source() + ": the cell at " + PointText(mesh_.cell_centroid(c)) +
                     " has too few neighbours in independent directions for a gradient");
     lsq_inverse_[c] = a.inverse();
+  }
+  // Viscous fluxes: the face gradient's correction along the line of centres (from the left
+  // centroid to the right one, or to the face centroid at a boundary).
+  centre_line_.resize(nf);
+  centre_distance_.resize(nf);
+  for (int fi = 0; fi < nf; ++fi) {
+    const Face& f = mesh_.face(fi);
+    const Vec2 d = f.boundary() ? f.from_left : Vec2(f.from_left - f.from_right);
+    centre_distance_[fi] = d.norm();
+    centre_line_[fi] = d / centre_distance_[fi];
   }
 }
 
@@ -469,29 +487,29 @@ bool FlowSolver::RelaxIncomingCharacteristics(double dt) {
 
 void FlowSolver::ComputeGradients() {
   const int nc = mesh_.num_cells(), first = mesh_.num_interior_faces();
+  const bool viscous = options_.gas.viscous();
+  const double rgas = options_.gas.gas_constant_j_per_kg_k;
+  const int* faces0 = mesh_.cell_faces_begin(0);
 #pragma omp parallel for num_threads(threads_) schedule(static)
   for (int c = 0; c < nc; ++c) {
     const State wc = w_.col(c);
     Mat24 b = Mat24::Zero();
     const int* faces = mesh_.cell_faces_begin(c);
+    const Vec2* weight = &lsq_weight_[faces - faces0];
     for (int k = 0; k < mesh_.cell_face_count(c); ++k) {
       const int fi = faces[k];
       const Face& f = mesh_.face(fi);
-      Vec2 d;
-      State other;
-      if (f.boundary()) {
-        d = f.from_left;
-        other = boundary_w_.col(fi - first);
-      } else if (f.left == c) {
-        d = f.from_left - f.from_right;
-        other = w_.col(f.right);
-      } else {
-        d = f.from_right - f.from_left;
-        other = w_.col(f.left);
-      }
-      b += (d / d.squaredNorm()) * (other - wc).transpose();
+      const State other = f.boundary()  ? State(boundary_w_.col(fi - first))
+                          : f.left == c ? State(w_.col(f.right))
+                                        : State(w_.col(f.left));
+      b += weight[k] * (other - wc).transpose();
     }
     gradient_[c] = lsq_inverse_[c] * b;
+    // The temperature and its gradient, which every face of the cell needs for its heat flux.
+    if (viscous) {
+      temperature_[c] = wc[3] / (wc[0] * rgas);
+      temperature_gradient_[c] = TemperatureGradient(wc, gradient_[c], rgas);
+    }
   }
 }
 
@@ -570,17 +588,16 @@ void FlowSolver::ComputeFluxes() {
       const State a = w_.col(f.left), b = w_.col(f.right);
       const Mat24& ga = gradient_[f.left];
       const Mat24& gb = gradient_[f.right];
-      const Vec2 d = f.from_left - f.from_right;
-      const double dist = d.norm();
-      const Vec2 e = d / dist;
+      const double dist = centre_distance_[fi];
+      const Vec2& e = centre_line_[fi];
       auto corrected = [&](const Vec2& mean, double jump) -> Vec2 {
         return mean + (jump / dist - mean.dot(e)) * e;
       };
-      const double ta = a[3] / (a[0] * rgas), tb = b[3] / (b[0] * rgas);
+      const double ta = temperature_[f.left], tb = temperature_[f.right];
       const Vec2 gu = corrected(0.5 * (ga.col(1) + gb.col(1)), b[1] - a[1]);
       const Vec2 gv = corrected(0.5 * (ga.col(2) + gb.col(2)), b[2] - a[2]);
       const Vec2 gt = corrected(
-          0.5 * (TemperatureGradient(a, ga, rgas) + TemperatureGradient(b, gb, rgas)), tb - ta);
+          0.5 * (temperature_gradient_[f.left] + temperature_gradient_[f.right]), tb - ta);
       const double tf = 0.5 * (ta + tb), mu = gas.Viscosity(tf);
       flux -= ViscousFlux(gu, gv, gt, 0.5 * (a[1] + b[1]), 0.5 * (a[2] + b[2]), mu, mu * cp_over_pr,
                           true, f.normal);
@@ -613,15 +630,15 @@ void FlowSolver::ComputeFluxes() {
     if (viscous && kind != BoundaryKind::kSlip && kind != BoundaryKind::kSymmetry) {
       const State a = w_.col(f.left);
       const Mat24& ga = gradient_[f.left];
-      const double dist = f.from_left.norm();
-      const Vec2 e = f.from_left / dist;
+      const double dist = centre_distance_[fi];
+      const Vec2& e = centre_line_[fi];
       auto corrected = [&](const Vec2& g, double jump) -> Vec2 {
         return g + (jump / dist - g.dot(e)) * e;
       };
-      const double ta = a[3] / (a[0] * rgas), tb = wb[3] / (wb[0] * rgas);
+      const double ta = temperature_[f.left], tb = wb[3] / (wb[0] * rgas);
       const Vec2 gu = corrected(ga.col(1), wb[1] - a[1]);
       const Vec2 gv = corrected(ga.col(2), wb[2] - a[2]);
-      const Vec2 gt = corrected(TemperatureGradient(a, ga, rgas), tb - ta);
+      const Vec2 gt = corrected(temperature_gradient_[f.left], tb - ta);
       const bool heat = !(kind == BoundaryKind::kWall && bc_[f.group].wall_temperature_k <= 0);
       const double mu = gas.Viscosity(tb);
       const State fv = ViscousFlux(gu, gv, gt, wb[1], wb[2], mu, mu * cp_over_pr, heat, f.normal);
@@ -792,12 +809,12 @@ StepReport FlowSolver::Step(double dt_s, const std::vector<Vec2>& nodes_at_end) 
   PANTO_CHECK(bad < 0, "moving the flow mesh inverts the cell at " +
                            PointText(mesh_.cell_centroid(bad)) +
                            " at t = " + FormatReal(time_s_ + dt_s) + " s");
-  ComputeLsqMatrices();
+  ComputeGeometryTerms();
   moving_ = true;
   const StepReport report = StepDualTime(dt_s);
   if (report.failed) {
     mesh_.MoveNodes(old_nodes_);  // back to the state before the step
-    ComputeLsqMatrices();
+    ComputeGeometryTerms();
   }
   return report;
 }
@@ -1168,7 +1185,7 @@ void FlowSolver::Restore(const Checkpoint& k) {
   incoming_ = k.incoming;
   if (mesh_.nodes() != k.nodes) {
     PANTO_CHECK(mesh_.MoveNodes(k.nodes) < 0, "flow checkpoint: its mesh has an inverted cell");
-    ComputeLsqMatrices();
+    ComputeGeometryTerms();
   }
   Evaluate(u_, time_s_, residual_);  // primitives, gradients and forces of the restored state
   evaluated_current_ = true;

@@ -183,7 +183,8 @@ class FlowSolver {
   int threads() const { return threads_; }
 
  private:
-  void ComputeLsqMatrices();
+  // Geometry-only terms of the residual: least-squares matrices and weights, centre lines.
+  void ComputeGeometryTerms();
   // F(u) = R(u) + the BDF2 time derivative times the area, at t (weights in bdf2_).
   void UnsteadyResidual(const Eigen::Matrix4Xd& u, double t, Eigen::Matrix4Xd& r);
   void LuSgsSweep(const Eigen::Matrix4Xd& rhs, Eigen::Matrix4Xd& du);
@@ -236,6 +237,11 @@ class FlowSolver {
   std::vector<Eigen::Matrix<double, 2, 4>> gradient_;  // column k: gradient of primitive k
   Eigen::Matrix4Xd limiter_;
   std::vector<Eigen::Matrix2d> lsq_inverse_;
+  std::vector<Vec2> lsq_weight_;         // per cell-face slot (Mesh::cell_faces_begin): d / |d|^2
+  std::vector<Vec2> centre_line_;        // per face: unit vector along the line of centres
+  std::vector<double> centre_distance_;  // per face: length of that line
+  std::vector<double> temperature_;      // per cell, from the last evaluation (viscous only)
+  std::vector<Vec2> temperature_gradient_;
   std::vector<double> spectral_;            // per face: (|u.n| + c + viscous) * length, m^2/s
   std::vector<double> spectral_sum_;        // per cell: sum over its faces
   std::vector<double> spectral_boundary_;   // per cell: sum over its boundary faces
