@@ -292,11 +292,10 @@ void FlowSolver::ComputeGeometryTerms() {
   // are kept: they change only when the mesh moves, and every residual evaluation uses them.
   const int nc = mesh_.num_cells(), nf = mesh_.num_faces();
   lsq_inverse_.resize(nc);
-  lsq_weight_.resize(mesh_.cell_faces_begin(nc - 1) - mesh_.cell_faces_begin(0) +
-                     mesh_.cell_face_count(nc - 1));
+  lsq_weight_.resize(mesh_.num_cell_face_slots());
   for (int c = 0; c < nc; ++c) {
     Eigen::Matrix2d a = Eigen::Matrix2d::Zero();
-    const int slot0 = static_cast<int>(mesh_.cell_faces_begin(c) - mesh_.cell_faces_begin(0));
+    const int slot0 = mesh_.cell_face_slot(c);
     for (int k = 0; k < mesh_.cell_face_count(c); ++k) {
       const Face& f = mesh_.face(mesh_.cell_faces_begin(c)[k]);
       const Vec2 d = f.boundary()  ? f.from_left
@@ -489,13 +488,12 @@ void FlowSolver::ComputeGradients() {
   const int nc = mesh_.num_cells(), first = mesh_.num_interior_faces();
   const bool viscous = options_.gas.viscous();
   const double rgas = options_.gas.gas_constant_j_per_kg_k;
-  const int* faces0 = mesh_.cell_faces_begin(0);
 #pragma omp parallel for num_threads(threads_) schedule(static)
   for (int c = 0; c < nc; ++c) {
     const State wc = w_.col(c);
     Mat24 b = Mat24::Zero();
     const int* faces = mesh_.cell_faces_begin(c);
-    const Vec2* weight = &lsq_weight_[faces - faces0];
+    const Vec2* weight = &lsq_weight_[mesh_.cell_face_slot(c)];
     for (int k = 0; k < mesh_.cell_face_count(c); ++k) {
       const int fi = faces[k];
       const Face& f = mesh_.face(fi);

@@ -237,7 +237,7 @@ class FlowSolver {
   std::vector<Eigen::Matrix<double, 2, 4>> gradient_;  // column k: gradient of primitive k
   Eigen::Matrix4Xd limiter_;
   std::vector<Eigen::Matrix2d> lsq_inverse_;
-  std::vector<Vec2> lsq_weight_;         // per cell-face slot (Mesh::cell_faces_begin): d / |d|^2
+  std::vector<Vec2> lsq_weight_;         // per cell-face slot (Mesh::cell_face_slot): d / |d|^2
   std::vector<Vec2> centre_line_;        // per face: unit vector along the line of centres
   std::vector<double> centre_distance_;  // per face: length of that line
   std::vector<double> temperature_;      // per cell, from the last evaluation (viscous only)

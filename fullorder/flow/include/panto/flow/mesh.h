@@ -86,6 +86,11 @@ class Mesh {
   // Faces of cell c.
   const int* cell_faces_begin(int c) const { return &cell_faces_[cell_face_offsets_[c]]; }
   int cell_face_count(int c) const { return cell_face_offsets_[c + 1] - cell_face_offsets_[c]; }
+  // Cell c's faces occupy slots [cell_face_slot(c), cell_face_slot(c + 1)) of one list of all
+  // cells' faces: per-slot data (a weight of each face as seen from each of its cells) can be
+  // kept in an array of num_cell_face_slots().
+  int cell_face_slot(int c) const { return cell_face_offsets_[c]; }
+  int num_cell_face_slots() const { return static_cast<int>(cell_faces_.size()); }
 
   const std::vector<BoundaryGroup>& groups() const { return groups_; }
   // Index of a boundary group, -1 if absent.
