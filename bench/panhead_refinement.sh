@@ -2,7 +2,7 @@
 # The panhead's refinement study (docs/verification.md): the fixed panhead in the open air,
 # mean and standard deviation of each lift (N), the standard error of the bracket's mean lift
 # and the mean drag, on three meshes (every cell size 1.25 times the default's, the default,
-# 1/1.25 of it), three steps (2e-4, 1e-4, 5e-5 s) and three inner convergences, and the mean
+# 1/1.25 of it), three steps (1e-4, 5e-5, 2.5e-5 s) and three inner convergences, and the mean
 # forces over the dynamic pressure at 300, 360 and 420 km/h.
 # Usage: bench/panhead_refinement.sh [BUILD_DIR] [END_TIME_S] [STATISTICS_START_S]
 #   ONLY=REGEX in the environment runs only the rows whose name matches (e.g. ONLY='mesh|default').
@@ -48,10 +48,10 @@ ran=0
 run "mesh 1.25x coarser" --set $m.body_size_m=0.0075 --set $m.near_size_m=0.03125 --set $m.far_size_m=0.2375
 run "default"
 run "mesh 1.25x finer" --set $m.body_size_m=0.0048 --set $m.near_size_m=0.02 --set $m.far_size_m=0.152
-run "dt 2e-4" --set flow.time.dt_s=2e-4
-run "dt 5e-5" --set flow.time.dt_s=5e-5
-run "inner 2 x 6" --set flow.time.max_inner=2 --set flow.time.krylov_dimension=6
-run "inner 4 x 10" --set flow.time.max_inner=4 --set flow.time.krylov_dimension=10 --set flow.time.inner_tolerance=0.01
+run "dt 1e-4" --set flow.time.dt_s=1e-4
+run "dt 2.5e-5" --set flow.time.dt_s=2.5e-5
+run "inner stop at 0.1" --set flow.time.inner_tolerance=0.1
+run "inner 3 x 8, stop at 0.01" --set flow.time.max_inner=3 --set flow.time.inner_tolerance=0.01
 run "300 km/h" --set flow.freestream.velocity_mps=83.333
 run "420 km/h" --set flow.freestream.velocity_mps=116.667
 [ "$ran" -gt 0 ] || { echo "panhead_refinement.sh: ONLY='${ONLY:-}' matches no run name" >&2; exit 1; }

@@ -34,15 +34,19 @@ flow:
     limiter: venkatakrishnan
   time:
     scheme: bdf2_dual_time
-    dt_s: 1.0e-4                  # about 33 steps per period of the strips' shedding (~300 Hz)
+    dt_s: 5.0e-5                  # about 65 steps per period of the strips' shedding (~300 Hz)
     end_time_s: 0.1
-    # Newton-Krylov: up to three Newton steps of 8 GMRES vectors each, until the unsteady
-    # residual falls by 0.03. Fewer inner iterations damp the shedding: two steps of 6 vectors
-    # lower the mean drag by 6 % (docs/verification.md).
+    # Newton-Krylov from a start extrapolated in time: one Newton step of up to 8 GMRES vectors,
+    # a second if the unsteady residual has not fallen to 0.05 of the previous state's. Against
+    # a converged reference this leaves, of the error of the earlier 1e-4 s step with three
+    # Newton steps, a fifth in the strips' lift, a third in the drag and three quarters in the
+    # bracket's lift, for 22 % fewer residual evaluations (bench/inner_accuracy.cc,
+    # docs/verification.md).
     inner_solver: newton_krylov
     krylov_dimension: 8
-    max_inner: 3
-    inner_tolerance: 0.03
+    max_inner: 2
+    inner_tolerance: 0.05
+    extrapolate_guess: true
   output:
     force_groups: [strip_front, strip_rear, bracket]
     reference_length_m: 0.05      # the strip's height

@@ -42,12 +42,13 @@ flow:
     limiter: venkatakrishnan
   time:
     scheme: bdf2_dual_time
-    dt_s: 1.0e-4
+    dt_s: 5.0e-5
     end_time_s: 0.15
     inner_solver: newton_krylov     # as flow_panhead_open_360.yaml
     krylov_dimension: 8
-    max_inner: 3
-    inner_tolerance: 0.03
+    max_inner: 2
+    inner_tolerance: 0.05
+    extrapolate_guess: true
   output:
     force_groups: [strip_front, strip_rear, bracket]
     reference_length_m: 0.05

@@ -173,7 +173,7 @@ coupled="$src/data/cases/coupled_open_360.yaml"
 expect_bad coupled_tolerance "coupling.tolerance" run "$coupled" --set coupling.tolerance=2
 expect_bad coupled_acceleration "coupling.acceleration" run "$coupled" --set coupling.acceleration=newton
 expect_bad coupled_flow_case_missing "coupling.flow_case: " run "$coupled" --set coupling.flow_case=no_such_flow.yaml
-expect_bad coupled_window_below_flow_step "shorter than the flow step" run "$coupled" --set coupling.window_s=5e-5
+expect_bad coupled_window_below_flow_step "shorter than the flow step" run "$coupled" --set coupling.window_s=2e-5
 expect_bad coupled_explicit_flow "bdf2_dual_time" run "$coupled" --set "coupling.flow_overrides=[flow.time.scheme=rk3]"
 mkdir -p "$work/no_checkpoint"
 expect_bad resume_without_checkpoint "no checkpoint.h5 there" run --resume "$work/no_checkpoint"

@@ -184,7 +184,7 @@ TEST(CoupledPassage, BadInputIsRefusedNamingTheKey) {
   expect_error({"coupling.flow_case=" + std::string(PANTO_SOURCE_DIR) +
                 "/data/cases/flow_cylinder_2d2.yaml"},
                "has no panhead mesh");
-  expect_error({"coupling.window_s=5e-5"}, "shorter than the flow step");
+  expect_error({"coupling.window_s=2e-5"}, "shorter than the flow step");
   expect_error({"coupling.tolerance=2"}, "coupling.tolerance");
   expect_error({"coupling.acceleration=newton"}, "coupling.acceleration");
   expect_error({"coupling.flow_overrides=[flow.time.scheme=rk3]"}, "bdf2_dual_time");

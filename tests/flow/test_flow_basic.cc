@@ -173,6 +173,49 @@ TEST(FlowInnerSolver, NewtonKrylovSolvesTheSameStepInFewerIterations) {
   EXPECT_LT(iterations[1] * 21, iterations[0]);  // fewer residual evaluations, not only steps
 }
 
+// An extrapolated start begins nearer the step's solution; its inner tolerance is still a drop
+// from the previous state's residual, so it asks the same of the step as a plain start does:
+// the same reference norm (bit for bit on a fixed mesh, where the previous step left the limiter
+// of that state), the same tolerance met, fewer residual evaluations.
+TEST(FlowInnerSolver, AnExtrapolatedStartMeetsTheSameToleranceInFewerEvaluations) {
+  MeshData data = testing::Rectangle(1.0, 1.0, 32, 32, true);
+  testing::Distort(data, 1.0 / 32, 0.2);
+  const Mesh mesh = Mesh::Build(data, {{"left", "right"}, {"bottom", "top"}});
+  auto initial = [](const Vec2& x, double) {
+    return State(1.0 + 0.05 * std::sin(6.283 * x.x()), 0.3 + 0.1 * std::sin(6.283 * x.y()),
+                 0.1 * std::cos(6.283 * x.x()), 1.0);
+  };
+  StepReport second[2];
+  long evaluations[2];
+  Eigen::Matrix4Xd result[2];
+  for (int k = 0; k < 2; ++k) {
+    FlowOptions o = testing::NonDimensional(1e-3);
+    o.time.inner_solver = InnerSolver::kNewtonKrylov;
+    o.time.inner_tolerance = 1e-3;
+    o.time.max_inner = 10;
+    o.time.krylov_dimension = 20;
+    o.time.extrapolate_guess = k == 1;
+    FlowSolver s(mesh, o, {});
+    s.Initialize(initial);
+    ASSERT_TRUE(s.Step(0.02).converged);  // nothing to extrapolate from: the same first step
+    const long before = s.residual_evaluations();
+    second[k] = s.Step(0.02);
+    evaluations[k] = s.residual_evaluations() - before;
+    result[k] = s.conservative();
+  }
+  const double difference = (result[0] - result[1]).cwiseAbs().maxCoeff();
+  std::printf(
+      "second step: plain start %ld residual evaluations (drop %.2g), extrapolated %ld (drop "
+      "%.2g, against the same reference norm %.6g and %.6g); states differ by %.2g\n",
+      evaluations[0], second[0].residual_drop, evaluations[1], second[1].residual_drop,
+      second[0].initial_norm, second[1].initial_norm, difference);
+  EXPECT_EQ(second[1].initial_norm, second[0].initial_norm);
+  EXPECT_TRUE(second[0].converged);
+  EXPECT_TRUE(second[1].converged);
+  EXPECT_LT(evaluations[1], evaluations[0]);
+  EXPECT_LT(difference, 1e-4);  // both within the inner tolerance of the same step
+}
+
 // A version of Toro's "123" problem (two rarefactions running apart, a low-pressure region
 // left in the middle) with implicit steps beyond the acoustic limit: inner updates overshoot
 // the low pressure into negative values. They are halved, not fatal, and the step goes on to

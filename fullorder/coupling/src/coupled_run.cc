@@ -575,6 +575,7 @@ CoupledPassageResult RunCoupledPassage(const Case& c, const PassageModels& model
       {"flow_dt_s", flow_options.run.dt_s},
       {"flow_steps", cfd.steps()},
       {"flow_steps_not_converged", cfd.steps_not_converged()},
+      {"flow_residual_evaluations", cfd.solver().residual_evaluations()},
       {"flow_halved_updates", cfd.halved_updates()},
       {"warmup_s", co.warmup_s},
       {"warmup_wall_s", warmup_wall_s},

@@ -490,8 +490,9 @@ FlowRunResult RunFlowCase(const FlowCase& c, const std::string& out_dir, bool pr
     double dt = o.run.dt_s;
     if (fo.time.scheme == TimeScheme::kExplicitRk3)
       dt = std::min(dt, solver.StableTimeStep(fo.time.cfl));
-    // Land exactly on the end time, without leaving a sliver of a step.
-    if (solver.time() + 1.5 * dt > end && solver.time() + dt < end)
+    // Land exactly on the end time, without leaving a sliver of a step (nor splitting the last
+    // step when the sum of the steps falls short of the end by round-off).
+    if (solver.time() + 1.5 * dt > end && solver.time() + dt < end - 1e-9 * o.run.dt_s)
       dt = 0.5 * (end - solver.time());
     dt = std::min(dt, end - solver.time());
     StepReport r;
@@ -606,6 +607,10 @@ FlowRunResult RunFlowCase(const FlowCase& c, const std::string& out_dir, bool pr
   for (double k : step_krylov) krylov_total += k;
   j["krylov_iterations_mean"] =
       step_t.empty() ? 0.0 : krylov_total / static_cast<double>(step_t.size());
+  j["residual_evaluations_per_step"] =
+      step_t.empty()
+          ? 0.0
+          : static_cast<double>(solver.residual_evaluations()) / static_cast<double>(step_t.size());
   j["steps_not_converged"] = unconverged;
   j["inner_updates_halved"] = halved_updates;  // to keep the state physical (FlowSolver)
   j["threads"] = solver.threads();

@@ -293,6 +293,10 @@ void FlowSolver::ComputeGeometryTerms() {
   const int nc = mesh_.num_cells(), nf = mesh_.num_faces();
   lsq_inverse_.resize(nc);
   lsq_weight_.resize(mesh_.num_cell_face_slots());
+  // Every cell writes only its own terms; a cell without a gradient is reported after the loop
+  // (the lowest such index, whatever the threads), since nothing may throw out of it.
+  int singular = nc;
+#pragma omp parallel for num_threads(threads_) schedule(static) reduction(min : singular)
   for (int c = 0; c < nc; ++c) {
     Eigen::Matrix2d a = Eigen::Matrix2d::Zero();
     const int slot0 = mesh_.cell_face_slot(c);
@@ -304,15 +308,20 @@ void FlowSolver::ComputeGeometryTerms() {
       a += d * d.transpose() / d.squaredNorm();
       lsq_weight_[slot0 + k] = d / d.squaredNorm();
     }
-    PANTO_CHECK(std::abs(a.determinant()) > 1e-12,
-                mesh_.source() + ": the cell at " + PointText(mesh_.cell_centroid(c)) +
-                    " has too few neighbours in independent directions for a gradient");
+    if (!(std::abs(a.determinant()) > 1e-12)) {
+      singular = std::min(singular, c);
+      continue;
+    }
     lsq_inverse_[c] = a.inverse();
   }
+  PANTO_CHECK(singular == nc,
+              mesh_.source() + ": the cell at " + PointText(mesh_.cell_centroid(singular)) +
+                  " has too few neighbours in independent directions for a gradient");
   // Viscous fluxes: the face gradient's correction along the line of centres (from the left
   // centroid to the right one, or to the face centroid at a boundary).
   centre_line_.resize(nf);
   centre_distance_.resize(nf);
+#pragma omp parallel for num_threads(threads_) schedule(static)
   for (int fi = 0; fi < nf; ++fi) {
     const Face& f = mesh_.face(fi);
     const Vec2 d = f.boundary() ? f.from_left : Vec2(f.from_left - f.from_right);
@@ -714,6 +723,7 @@ void FlowSolver::ComputeSpectralRadii() {
 }
 
 void FlowSolver::Evaluate(const Eigen::Matrix4Xd& u, double t, Eigen::Matrix4Xd& r) {
+  ++evaluations_;
   ComputePrimitives(u);
   ComputeBoundaryStates(t);
   if (options_.numerics.second_order || options_.gas.viscous()) ComputeGradients();
@@ -803,7 +813,7 @@ StepReport FlowSolver::Step(double dt_s, const std::vector<Vec2>& nodes_at_end) 
                         (b1.x() * b.y() - b.x() * b1.y()) + (b.x() * a.y() - a.x() * b.y()));
   }
   old_nodes_ = old_nodes;
-  const int bad = mesh_.MoveNodes(nodes_at_end);
+  const int bad = mesh_.MoveNodes(nodes_at_end, threads_);
   PANTO_CHECK(bad < 0, "moving the flow mesh inverts the cell at " +
                            PointText(mesh_.cell_centroid(bad)) +
                            " at t = " + FormatReal(time_s_ + dt_s) + " s");
@@ -811,7 +821,7 @@ StepReport FlowSolver::Step(double dt_s, const std::vector<Vec2>& nodes_at_end) 
   moving_ = true;
   const StepReport report = StepDualTime(dt_s);
   if (report.failed) {
-    mesh_.MoveNodes(old_nodes_);  // back to the state before the step
+    mesh_.MoveNodes(old_nodes_, threads_);  // back to the state before the step
     ComputeGeometryTerms();
   }
   return report;
@@ -952,7 +962,7 @@ void ForEachCell(int cells, int threads, F&& f) {
 
 }  // namespace
 
-void FlowSolver::NewtonKrylovUpdate(double t_new) {
+void FlowSolver::NewtonKrylovUpdate(double t_new, double linear_tolerance) {
   // Flexible GMRES, right-preconditioned by one LU-SGS sweep, on J du = -F with J v from a
   // finite difference of the unsteady residual F. Vectors of the residual space are scaled as
   // UnsteadyNorm scales them (per variable, per unit area), so the Krylov inner products weigh
@@ -1038,7 +1048,7 @@ void FlowSolver::NewtonKrylovUpdate(double t_new) {
     h(j + 1, j) = 0;
     g[j + 1] = -sn[j] * g[j];
     g[j] = cs[j] * g[j];
-    if (std::abs(g[j + 1]) <= options_.time.krylov_tolerance * beta || !(h(j, j) > 0)) {
+    if (std::abs(g[j + 1]) <= linear_tolerance * beta || !(h(j, j) > 0)) {
       ++j;
       break;
     }
@@ -1079,17 +1089,33 @@ StepReport FlowSolver::StepDualTime(double dt) {
   }
   u_n_ = u_;
   // Initial guess: linear extrapolation in time when asked for (and physical). It saves inner
-  // iterations when the step resolves the flow, but amplifies the error left by unconverged
-  // inner iterations when the step is long, so it is off by default.
+  // iterations when the step resolves the flow, as the panhead cases' does, but amplifies the
+  // error left by unconverged inner iterations when the step is long (docs/design_notes.md), so
+  // the solver leaves it off unless a case asks.
   if (warm_ && warm_->guess) {
     u_ = *warm_->guess;
     std::string ignored;
     if (!CheckPhysical(u_, &ignored)) u_ = u_n_;
-  } else if (steps_taken_ > 0 && options_.time.extrapolate_guess) {
+  }
+  // The inner tolerance is a drop from the residual the step starts with. An extrapolated start
+  // begins nearer the solution, so its own residual would ask for more than the same tolerance
+  // asks of the previous state: the drop is measured from the previous state's residual
+  // instead (one evaluation), and the tolerance means the same with or without extrapolation.
+  double reference_norm = warm_ ? warm_->reference_norm : 0.0;
+  if (!(warm_ && warm_->guess) && steps_taken_ > 0 && options_.time.extrapolate_guess) {
     const double w = dt / dt_previous_;
     u_ = u_n_ + w * (u_n_ - u_nm1_);
     std::string ignored;
-    if (!CheckPhysical(u_, &ignored)) u_ = u_n_;
+    if (!CheckPhysical(u_, &ignored)) {
+      u_ = u_n_;
+    } else if (!(reference_norm > 0)) {
+      // Only a scale: the limiter of u^n, which the last evaluation of the previous step left,
+      // serves (and saves computing it again).
+      freeze_limiter_ = true;
+      UnsteadyResidual(u_n_, t_new, residual_);
+      freeze_limiter_ = false;
+      reference_norm = UnsteadyNorm(residual_);
+    }
   }
   const bool krylov = options_.time.inner_solver == InnerSolver::kNewtonKrylov;
   const long krylov_before = krylov_iterations_;
@@ -1098,7 +1124,7 @@ StepReport FlowSolver::StepDualTime(double dt) {
   for (;; ++iteration) {
     UnsteadyResidual(u_, t_new, residual_);
     norm = UnsteadyNorm(residual_);
-    if (iteration == 0) norm0 = warm_ && warm_->reference_norm > 0 ? warm_->reference_norm : norm;
+    if (iteration == 0) norm0 = reference_norm > 0 ? reference_norm : norm;
     if (norm <= options_.time.inner_tolerance * norm0 || norm < 1e-14) break;
     if (iteration == options_.time.max_inner) {
       report.converged = false;
@@ -1106,7 +1132,12 @@ StepReport FlowSolver::StepDualTime(double dt) {
     }
     ComputeSpectralRadii();
     if (krylov) {
-      NewtonKrylovUpdate(t_new);
+      // GMRES need not solve the linear system further than the step's own stop asks: half the
+      // remaining way to the inner tolerance is enough (an inexact Newton step's forcing term).
+      // A step that starts near its solution, as the coupling's repeated windows do, then
+      // costs a few vectors instead of a full Krylov space.
+      const double needed = 0.5 * options_.time.inner_tolerance * norm0 / norm;
+      NewtonKrylovUpdate(t_new, std::max(options_.time.krylov_tolerance, std::min(0.5, needed)));
     } else {
       stage_rhs_ = -residual_;
       LuSgsSweep(stage_rhs_, du_);
@@ -1182,7 +1213,8 @@ void FlowSolver::Restore(const Checkpoint& k) {
   area_nm1_ = k.area_nm1;
   incoming_ = k.incoming;
   if (mesh_.nodes() != k.nodes) {
-    PANTO_CHECK(mesh_.MoveNodes(k.nodes) < 0, "flow checkpoint: its mesh has an inverted cell");
+    PANTO_CHECK(mesh_.MoveNodes(k.nodes, threads_) < 0,
+                "flow checkpoint: its mesh has an inverted cell");
     ComputeGeometryTerms();
   }
   Evaluate(u_, time_s_, residual_);  // primitives, gradients and forces of the restored state

@@ -299,8 +299,10 @@ Mesh Mesh::Build(const MeshData& data, const std::vector<PeriodicPair>& periodic
   return m;
 }
 
-void Mesh::ComputeGeometry() {
-  const int n_cells = num_cells();
+void Mesh::ComputeGeometry(int threads) {
+  const int n_cells = num_cells(), n_faces = num_faces();
+  // Every cell and face writes only its own geometry: the same result on any thread count.
+#pragma omp parallel for num_threads(threads) schedule(static)
   for (int c = 0; c < n_cells; ++c) {
     const int* nodes = cell_nodes_begin(c);
     const int count = cell_node_count(c);
@@ -315,7 +317,8 @@ void Mesh::ComputeGeometry() {
     cell_area_[c] = area;
     cell_centroid_[c] = centroid / (6.0 * area);
   }
-  for (int fi = 0; fi < num_faces(); ++fi) {
+#pragma omp parallel for num_threads(threads) schedule(static)
+  for (int fi = 0; fi < n_faces; ++fi) {
     Face& f = faces_[fi];
     const Vec2 a = nodes_[f.nodes[0]], b = nodes_[f.nodes[1]];
     const Vec2 t = b - a;
@@ -333,28 +336,34 @@ void Mesh::ComputeGeometry() {
   }
 }
 
-int Mesh::FirstBadCell(const std::vector<Vec2>& nodes) const {
-  for (int c = 0; c < num_cells(); ++c) {
+int Mesh::FirstBadCell(const std::vector<Vec2>& nodes, int threads) const {
+  const int n_cells = num_cells();
+  int first = n_cells;  // the lowest bad index over the threads, whatever their order
+#pragma omp parallel for num_threads(threads) schedule(static) reduction(min : first)
+  for (int c = 0; c < n_cells; ++c) {
     const int* cell = cell_nodes_begin(c);
     const int count = cell_node_count(c);
     for (int k = 0; k < count; ++k) {
       const Vec2& a = nodes[cell[k]];
       const Vec2& b = nodes[cell[(k + 1) % count]];
       const Vec2& d = nodes[cell[(k + 2) % count]];
-      if (!(Cross(b - a, d - b) > 0)) return c;  // a corner turning the wrong way, or flat
+      if (!(Cross(b - a, d - b) > 0)) {  // a corner turning the wrong way, or flat
+        first = std::min(first, c);
+        break;
+      }
     }
   }
-  return -1;
+  return first < n_cells ? first : -1;
 }
 
-int Mesh::MoveNodes(const std::vector<Vec2>& nodes) {
+int Mesh::MoveNodes(const std::vector<Vec2>& nodes, int threads) {
   PANTO_CHECK(nodes.size() == nodes_.size(), source_ + ": moving " + std::to_string(nodes.size()) +
                                                  " nodes of a mesh with " +
                                                  std::to_string(nodes_.size()));
-  const int bad = FirstBadCell(nodes);
+  const int bad = FirstBadCell(nodes, threads);
   if (bad >= 0) return bad;
   nodes_ = nodes;
-  ComputeGeometry();
+  ComputeGeometry(threads);
   return -1;
 }
 

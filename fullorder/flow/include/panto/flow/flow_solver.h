@@ -61,7 +61,8 @@ struct TimeOptions {
   bool extrapolate_guess = false;  // start inner iterations from U^n + (U^n - U^n-1) dt/dt_old
   InnerSolver inner_solver = InnerSolver::kLuSgs;
   int krylov_dimension = 10;      // Newton-Krylov: GMRES vectors per Newton step, >= 1
-  double krylov_tolerance = 0.1;  // Newton-Krylov: linear residual drop per Newton step
+  double krylov_tolerance = 0.1;  // Newton-Krylov: linear residual drop per Newton step (or
+                                  // less, when half of it reaches the inner tolerance)
   double cfl = 0.8;               // explicit Runge-Kutta: limit on the acoustic CFL number
   int threads = 0;                // OpenMP threads, 0 = all available
 };
@@ -180,6 +181,9 @@ class FlowSolver {
   // Vorticity per cell (1/s), from the last evaluation's gradients.
   double Vorticity(int cell) const;
   int num_colours() const { return static_cast<int>(colour_start_.size()) - 1; }
+  // Residual evaluations since the solver was made (every Krylov vector is one): the measure of
+  // a step's cost that the machine's load does not blur.
+  long residual_evaluations() const { return evaluations_; }
   int threads() const { return threads_; }
 
  private:
@@ -188,7 +192,8 @@ class FlowSolver {
   // F(u) = R(u) + the BDF2 time derivative times the area, at t (weights in bdf2_).
   void UnsteadyResidual(const Eigen::Matrix4Xd& u, double t, Eigen::Matrix4Xd& r);
   void LuSgsSweep(const Eigen::Matrix4Xd& rhs, Eigen::Matrix4Xd& du);
-  void NewtonKrylovUpdate(double t_new);  // sets du_ from residual_ = F(u_)
+  // Sets du_ from residual_ = F(u_); GMRES stops at a drop of linear_tolerance.
+  void NewtonKrylovUpdate(double t_new, double linear_tolerance);
   double Dot(const Eigen::Matrix4Xd& a, const Eigen::Matrix4Xd& b) const;
   void ComputePrimitives(const Eigen::Matrix4Xd& u);
   // Sets the incoming characteristic of relaxed boundaries from the current state, or relaxes
@@ -220,6 +225,7 @@ class FlowSolver {
     double a0 = 1, a1 = -1, a2 = 0, dt = 1;
   } bdf2_;
   long krylov_iterations_ = 0;
+  long evaluations_ = 0;
   bool freeze_limiter_ = false;  // Evaluate keeps limiter_ (Krylov difference quotients)
   std::vector<Eigen::Matrix4Xd> krylov_v_, krylov_z_;
   Eigen::Matrix4Xd krylov_weight_, stage_rhs_, u_base_, residual_base_;

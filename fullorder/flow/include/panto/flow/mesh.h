@@ -63,12 +63,13 @@ class Mesh {
   // whose faces do not match.
   static Mesh Build(const MeshData& data, const std::vector<PeriodicPair>& periodic = {});
 
-  // Moves every node to `nodes` (same count and order) and recomputes the geometry. Returns -1,
-  // or, if a cell would be inverted, flat or non-convex at the new positions, that cell's
-  // index, leaving the mesh as it was.
-  int MoveNodes(const std::vector<Vec2>& nodes);
+  // Moves every node to `nodes` (same count and order) and recomputes the geometry on
+  // `threads` OpenMP threads (the result does not depend on them). Returns -1, or, if a cell
+  // would be inverted, flat or non-convex at the new positions, that cell's index, leaving the
+  // mesh as it was.
+  int MoveNodes(const std::vector<Vec2>& nodes, int threads = 1);
   // The first cell that `nodes` would invert or flatten, -1 if none.
-  int FirstBadCell(const std::vector<Vec2>& nodes) const;
+  int FirstBadCell(const std::vector<Vec2>& nodes, int threads = 1) const;
 
   int num_cells() const { return static_cast<int>(cell_area_.size()); }
   int num_faces() const { return static_cast<int>(faces_.size()); }
@@ -107,7 +108,7 @@ class Mesh {
   std::string Describe() const;
 
  private:
-  void ComputeGeometry();
+  void ComputeGeometry(int threads = 1);
 
   std::string source_;
   std::vector<Vec2> nodes_;

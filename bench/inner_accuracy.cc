@@ -1,0 +1,187 @@
+// What the dual-time inner iterations cost and what they leave: a study of the 2D flow's
+// inner solver on a developed flow (docs/verification.md, "Inner iterations against a converged
+// reference").
+//
+// The flow of a case (default: the fixed panhead at 360 km/h) is developed for --develop-s with
+// the case's own settings and saved; "dt" below is the case's step (the study in the docs sets
+// it to 1e-4 s with --set flow.time.dt_s=1e-4). From that one state every variant below then runs the same
+// --steps physical steps. The inner-iteration error is the variant's lift and drag against a
+// deeply converged reference at the same step; the time-step error, for scale, is the deeply
+// converged run at half the step against the reference. Over a horizon of a shedding period
+// or two, the chaos of the flow has not yet amplified the differences, so they measure the
+// per-step errors themselves, not which state a long run drifts into.
+//
+//   build/bench/bench_inner_accuracy [CASE] [--develop-s 0.03] [--steps 40] [--set KEY=VALUE]...
+//
+// Prints per variant: residual evaluations per step, CPU seconds per step, the RMS difference
+// of the strips' and the bracket's lift (N, as the spans of the geometry file give them) and of
+// the panhead's drag against the reference, and the same for the half step.
+#include <chrono>
+#include <cmath>
+#include <cstdio>
+#include <string>
+#include <vector>
+
+#include <CLI/CLI.hpp>
+
+#include "panto/core/error.h"
+#include "panto/core/keys.h"
+#include "panto/flow/flow_case.h"
+#include "panto/flow/panhead.h"
+
+namespace {
+
+using panto::flow::FlowSolver;
+
+struct Variant {
+  std::string label;
+  int max_inner, krylov_dimension;
+  double inner_tolerance;
+  bool extrapolate = false;
+  int substeps = 1;  // steps per reference step (2: half the step)
+};
+
+struct Trace {
+  std::vector<double> strips, bracket, drag;  // N, at the end of each reference step
+  double evaluations_per_step = 0, cpu_s_per_step = 0;
+  int not_converged = 0;
+};
+
+struct Study {
+  panto::flow::FlowCase c;
+  panto::flow::Mesh mesh;
+  double dt = 0;
+};
+
+FlowSolver MakeSolver(const Study& s, const Variant* v) {
+  panto::flow::FlowOptions o = s.c.options.flow;
+  o.reference = s.c.options.Reference();
+  if (v) {
+    o.time.max_inner = v->max_inner;
+    o.time.krylov_dimension = v->krylov_dimension;
+    o.time.inner_tolerance = v->inner_tolerance;
+    o.time.extrapolate_guess = v->extrapolate;
+  }
+  return FlowSolver(s.mesh, o, panto::flow::MakeBoundaryConditions(s.c.options, s.mesh));
+}
+
+// Lift (y) and drag (x) in newtons: force per span times the geometry's spans.
+void Record(const Study& s, const FlowSolver& solver, Trace* t) {
+  const panto::flow::PanheadGeometry& g = s.c.options.mesh.panhead.geometry;
+  const auto front = solver.Force("strip_front").total(), rear = solver.Force("strip_rear").total(),
+             bracket = solver.Force("bracket").total();
+  t->strips.push_back((front.y() + rear.y()) * g.strip_span_m);
+  t->bracket.push_back(bracket.y() * g.bracket_span_m);
+  t->drag.push_back((front.x() + rear.x()) * g.strip_span_m + bracket.x() * g.bracket_span_m);
+}
+
+Trace Run(const Study& s, const FlowSolver::Checkpoint& start, const Variant& v, int steps) {
+  FlowSolver solver = MakeSolver(s, &v);
+  solver.Restore(start);
+  Trace t;
+  long evaluations = 0;
+  const double dt = s.dt / v.substeps;
+  const auto t0 = std::chrono::steady_clock::now();
+  for (int k = 0; k < steps; ++k) {
+    for (int j = 0; j < v.substeps; ++j) {
+      const panto::flow::StepReport r = solver.Step(dt);
+      PANTO_CHECK(!r.failed, v.label + ": step failed: " + r.message);
+      // An extrapolated start evaluates the previous state's residual too (its tolerance's
+      // reference), except on the first step, which has nothing to extrapolate from.
+      evaluations += r.inner_iterations + 1 + r.krylov_iterations + (v.extrapolate ? 1 : 0);
+      if (!r.converged) ++t.not_converged;
+    }
+    Record(s, solver, &t);
+  }
+  const double wall =
+      std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  // Per step of the case's dt, whatever the variant's own step.
+  t.evaluations_per_step = static_cast<double>(evaluations) / steps;
+  t.cpu_s_per_step = wall / steps;
+  return t;
+}
+
+double RmsDifference(const std::vector<double>& a, const std::vector<double>& b) {
+  double sum = 0;
+  for (size_t k = 0; k < a.size(); ++k) sum += (a[k] - b[k]) * (a[k] - b[k]);
+  return std::sqrt(sum / static_cast<double>(a.size()));
+}
+
+double RmsAboutMean(const std::vector<double>& a) {
+  double mean = 0;
+  for (double x : a) mean += x / static_cast<double>(a.size());
+  std::vector<double> m(a.size(), mean);
+  return RmsDifference(a, m);
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  CLI::App app{"Inner iterations of the 2D flow against a converged reference"};
+  std::string case_path = PANTO_SOURCE_DIR "/data/cases/flow_panhead_open_360.yaml";
+  double develop_s = 0.03;
+  int steps = 40;
+  std::vector<std::string> overrides;
+  app.add_option("case", case_path, "flow case with a panhead mesh")->check(CLI::ExistingFile);
+  app.add_option("--develop-s", develop_s, "flow time developed before the variants start")
+      ->check(CLI::PositiveNumber);
+  app.add_option("--steps", steps, "physical steps each variant runs")->check(CLI::Range(2, 100000));
+  app.add_option("-s,--set", overrides, "override a key of the case: --set flow.time.threads=1");
+  CLI11_PARSE(app, argc, argv);
+  try {
+    Study s{panto::flow::LoadFlowCase(case_path, overrides), {}, 0};
+    s.mesh = panto::flow::Mesh::Build(panto::flow::MakeMeshData(s.c.options.mesh));
+    PANTO_CHECK(panto::flow::HasPanheadGroups(s.mesh),
+                case_path + ": the study needs a panhead mesh (strip_front, strip_rear, bracket)");
+    s.dt = s.c.options.run.dt_s;
+
+    FlowSolver developing = MakeSolver(s, nullptr);
+    const panto::flow::FreestreamOptions& f = s.c.options.freestream;
+    const panto::flow::ReferenceOptions ref = s.c.options.Reference();
+    const panto::flow::State w(ref.density_kg_m3, f.velocity_mps, 0.0, f.pressure_pa);
+    developing.Initialize([w](const panto::flow::Vec2&, double) { return w; });
+    const int develop_steps = static_cast<int>(std::lround(develop_s / s.dt));
+    for (int k = 0; k < develop_steps; ++k) {
+      const panto::flow::StepReport r = developing.Step(s.dt);
+      PANTO_CHECK(!r.failed, "developing the flow: step failed: " + r.message);
+    }
+    const FlowSolver::Checkpoint start = developing.Save();
+    std::printf("%s: %d cells, dt %g s, developed %d steps to t = %g s, then %d steps each\n",
+                s.c.source.c_str(), s.mesh.num_cells(), s.dt, develop_steps, developing.time(),
+                steps);
+
+    // The reference is converged in both: a quarter of the step, inner iterations to 1e-4.
+    const Variant reference{"reference: dt/4, 10 x 20, stop at 1e-4", 10, 20, 1e-4, false, 4};
+    const std::vector<Variant> variants = {
+        {"dt, 10 x 20, stop at 1e-4", 10, 20, 1e-4},
+        {"dt/2, 10 x 20, stop at 1e-4", 10, 20, 1e-4, false, 2},
+        {"dt, 3 x 8, stop at 0.03 (the earlier default)", 3, 8, 0.03},
+        {"dt, 2 x 8, stop at 0.03", 2, 8, 0.03},
+        {"dt, 3 x 8, stop at 0.03, extrapolated", 3, 8, 0.03, true},
+        {"dt/2, 1 x 8, extrapolated", 1, 8, 0.1, true, 2},
+        {"dt/2, 2 x 8, stop at 0.1, extrapolated", 2, 8, 0.1, true, 2},
+        {"dt/2, 2 x 8, stop at 0.05, extrapolated", 2, 8, 0.05, true, 2},
+        {"dt/2, 2 x 8, stop at 0.03, extrapolated", 2, 8, 0.03, true, 2},
+        {"dt/4, 1 x 8, extrapolated", 1, 8, 0.1, true, 4},
+    };
+    const Trace r = Run(s, start, reference, steps);
+    std::printf("%-44s %6s %8s %8s %9s %9s %9s\n", "step, inner iterations", "evals", "s/dt",
+                "capped", "strips N", "bracket N", "drag N");
+    std::printf("%-44s %6.1f %8.4f %8d %9s %9s %9s\n", reference.label.c_str(),
+                r.evaluations_per_step, r.cpu_s_per_step, r.not_converged, "-", "-", "-");
+    std::printf("%-44s %6s %8s %8s %9.2f %9.2f %9.2f\n", "  (its own RMS about the mean)", "",
+                "", "", RmsAboutMean(r.strips), RmsAboutMean(r.bracket), RmsAboutMean(r.drag));
+    for (const Variant& v : variants) {
+      const Trace x = Run(s, start, v, steps);
+      std::printf("%-44s %6.1f %8.4f %8d %9.3f %9.3f %9.3f\n", v.label.c_str(),
+                  x.evaluations_per_step, x.cpu_s_per_step, x.not_converged,
+                  RmsDifference(x.strips, r.strips), RmsDifference(x.bracket, r.bracket),
+                  RmsDifference(x.drag, r.drag));
+      std::fflush(stdout);
+    }
+  } catch (const std::exception& e) {
+    std::fprintf(stderr, "bench_inner_accuracy: error: %s\n", e.what());
+    return 1;
+  }
+  return 0;
+}
