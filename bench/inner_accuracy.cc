@@ -1,21 +1,20 @@
-// What the dual-time inner iterations cost and what they leave: a study of the 2D flow's
-// inner solver on a developed flow (docs/verification.md, "Inner iterations against a converged
-// reference").
+// What the dual-time inner iterations and the step cost and what they leave: a study of the
+// 2D flow's inner solver on a developed flow (docs/verification.md, "Inner iterations against a
+// converged reference").
 //
 // The flow of a case (default: the fixed panhead at 360 km/h) is developed for --develop-s with
 // the case's own settings and saved; "dt" below is the case's step (the study in the docs sets
-// it to 1e-4 s with --set flow.time.dt_s=1e-4). From that one state every variant below then runs the same
-// --steps physical steps. The inner-iteration error is the variant's lift and drag against a
-// deeply converged reference at the same step; the time-step error, for scale, is the deeply
-// converged run at half the step against the reference. Over a horizon of a shedding period
-// or two, the chaos of the flow has not yet amplified the differences, so they measure the
-// per-step errors themselves, not which state a long run drifts into.
+// it to 1e-4 s with --set flow.time.dt_s=1e-4). From that one state every variant runs the same
+// --steps steps of dt (in substeps of dt/2 or dt/4 for the shorter steps) and is compared with
+// a reference converged in both the step (dt/4) and the inner iterations. Over a horizon of a
+// shedding period or a few, the chaos of the flow has not yet taken over, so the differences
+// are the variants' own errors, not which state of the bracket's flow a long run drifts into.
 //
 //   build/bench/bench_inner_accuracy [CASE] [--develop-s 0.03] [--steps 40] [--set KEY=VALUE]...
 //
-// Prints per variant: residual evaluations per step, CPU seconds per step, the RMS difference
-// of the strips' and the bracket's lift (N, as the spans of the geometry file give them) and of
-// the panhead's drag against the reference, and the same for the half step.
+// Prints per variant: residual evaluations and wall seconds per dt, the steps whose inner
+// iterations stopped at their cap, and the RMS difference from the reference of the strips'
+// and the bracket's lift and of the panhead's drag (N, with the spans of the geometry file).
 #include <chrono>
 #include <cmath>
 #include <cstdio>
@@ -43,7 +42,7 @@ struct Variant {
 
 struct Trace {
   std::vector<double> strips, bracket, drag;  // N, at the end of each reference step
-  double evaluations_per_step = 0, cpu_s_per_step = 0;
+  double evaluations_per_dt = 0, wall_s_per_dt = 0;
   int not_converged = 0;
 };
 
@@ -93,11 +92,10 @@ Trace Run(const Study& s, const FlowSolver::Checkpoint& start, const Variant& v,
     }
     Record(s, solver, &t);
   }
-  const double wall =
-      std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   // Per step of the case's dt, whatever the variant's own step.
-  t.evaluations_per_step = static_cast<double>(evaluations) / steps;
-  t.cpu_s_per_step = wall / steps;
+  t.evaluations_per_dt = static_cast<double>(evaluations) / steps;
+  t.wall_s_per_dt = wall / steps;
   return t;
 }
 
@@ -125,7 +123,8 @@ int main(int argc, char** argv) {
   app.add_option("case", case_path, "flow case with a panhead mesh")->check(CLI::ExistingFile);
   app.add_option("--develop-s", develop_s, "flow time developed before the variants start")
       ->check(CLI::PositiveNumber);
-  app.add_option("--steps", steps, "physical steps each variant runs")->check(CLI::Range(2, 100000));
+  app.add_option("--steps", steps, "physical steps each variant runs")
+      ->check(CLI::Range(2, 100000));
   app.add_option("-s,--set", overrides, "override a key of the case: --set flow.time.threads=1");
   CLI11_PARSE(app, argc, argv);
   try {
@@ -168,13 +167,13 @@ int main(int argc, char** argv) {
     std::printf("%-44s %6s %8s %8s %9s %9s %9s\n", "step, inner iterations", "evals", "s/dt",
                 "capped", "strips N", "bracket N", "drag N");
     std::printf("%-44s %6.1f %8.4f %8d %9s %9s %9s\n", reference.label.c_str(),
-                r.evaluations_per_step, r.cpu_s_per_step, r.not_converged, "-", "-", "-");
-    std::printf("%-44s %6s %8s %8s %9.2f %9.2f %9.2f\n", "  (its own RMS about the mean)", "",
-                "", "", RmsAboutMean(r.strips), RmsAboutMean(r.bracket), RmsAboutMean(r.drag));
+                r.evaluations_per_dt, r.wall_s_per_dt, r.not_converged, "-", "-", "-");
+    std::printf("%-44s %6s %8s %8s %9.2f %9.2f %9.2f\n", "  (its own RMS about the mean)", "", "",
+                "", RmsAboutMean(r.strips), RmsAboutMean(r.bracket), RmsAboutMean(r.drag));
     for (const Variant& v : variants) {
       const Trace x = Run(s, start, v, steps);
       std::printf("%-44s %6.1f %8.4f %8d %9.3f %9.3f %9.3f\n", v.label.c_str(),
-                  x.evaluations_per_step, x.cpu_s_per_step, x.not_converged,
+                  x.evaluations_per_dt, x.wall_s_per_dt, x.not_converged,
                   RmsDifference(x.strips, r.strips), RmsDifference(x.bracket, r.bracket),
                   RmsDifference(x.drag, r.drag));
       std::fflush(stdout);
