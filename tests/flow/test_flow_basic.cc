@@ -134,17 +134,24 @@ TEST(FlowParallel, ResultsIndependentOfTheThreadCount) {
   }
 }
 
+// The inner solvers' tests: a distorted periodic unit square of 32 x 32 cells and a smooth
+// state with waves in every variable but the pressure.
+Mesh DistortedPeriodicSquare() {
+  MeshData data = testing::Rectangle(1.0, 1.0, 32, 32, true);
+  testing::Distort(data, 1.0 / 32, 0.2);
+  return Mesh::Build(data, {{"left", "right"}, {"bottom", "top"}});
+}
+State WavyState(const Vec2& x, double) {
+  return State(1.0 + 0.05 * std::sin(6.283 * x.x()), 0.3 + 0.1 * std::sin(6.283 * x.y()),
+               0.1 * std::cos(6.283 * x.x()), 1.0);
+}
+
 // Both inner solvers solve the same BDF2 step; Newton-Krylov gets there with fewer residual
 // evaluations when the physical step is long (acoustic CFL number about 11 here): each Newton
 // step costs at most 21 evaluations and 20 sweeps, an LU-SGS iteration one of each.
 TEST(FlowInnerSolver, NewtonKrylovSolvesTheSameStepInFewerIterations) {
-  MeshData data = testing::Rectangle(1.0, 1.0, 32, 32, true);
-  testing::Distort(data, 1.0 / 32, 0.2);
-  const Mesh mesh = Mesh::Build(data, {{"left", "right"}, {"bottom", "top"}});
-  auto initial = [](const Vec2& x, double) {
-    return State(1.0 + 0.05 * std::sin(6.283 * x.x()), 0.3 + 0.1 * std::sin(6.283 * x.y()),
-                 0.1 * std::cos(6.283 * x.x()), 1.0);
-  };
+  const Mesh mesh = DistortedPeriodicSquare();
+  const StateFunction initial = WavyState;
   Eigen::Matrix4Xd result[2];
   int iterations[2];
   double drop[2];
@@ -178,13 +185,8 @@ TEST(FlowInnerSolver, NewtonKrylovSolvesTheSameStepInFewerIterations) {
 // the same reference norm (bit for bit on a fixed mesh, where the previous step left the limiter
 // of that state), the same tolerance met, fewer residual evaluations.
 TEST(FlowInnerSolver, AnExtrapolatedStartMeetsTheSameToleranceInFewerEvaluations) {
-  MeshData data = testing::Rectangle(1.0, 1.0, 32, 32, true);
-  testing::Distort(data, 1.0 / 32, 0.2);
-  const Mesh mesh = Mesh::Build(data, {{"left", "right"}, {"bottom", "top"}});
-  auto initial = [](const Vec2& x, double) {
-    return State(1.0 + 0.05 * std::sin(6.283 * x.x()), 0.3 + 0.1 * std::sin(6.283 * x.y()),
-                 0.1 * std::cos(6.283 * x.x()), 1.0);
-  };
+  const Mesh mesh = DistortedPeriodicSquare();
+  const StateFunction initial = WavyState;
   StepReport second[2];
   long evaluations[2];
   Eigen::Matrix4Xd result[2];
