@@ -30,8 +30,8 @@ class CfdAeroLoads final : public WindowedAeroLoadModel {
   // Advances from the accepted state. The first attempt at a window is repeatable bit for bit;
   // a later attempt at the same window (a coupling iteration) starts each flow step's inner
   // iterations from the last attempt's state and measures their tolerance against the first
-  // attempt's residual, so it converges to the same tolerance in a fraction of the work
-  // (about 0.2 Newton steps a step instead of 3 on the default panhead).
+  // attempt's residual, so it converges to the same tolerance in a fraction of the work (and
+  // GMRES stops as soon as that tolerance is within reach).
   AeroForces Advance(const AeroWindow& window) override;
   void Accept() override;
 
