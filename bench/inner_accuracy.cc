@@ -64,37 +64,34 @@ FlowSolver MakeSolver(const Study& s, const Variant* v) {
   return FlowSolver(s.mesh, o, panto::flow::MakeBoundaryConditions(s.c.options, s.mesh));
 }
 
-// Lift (y) and drag (x) in newtons: force per span times the geometry's spans.
+// Lift (y) and drag (x) in newtons (PanheadForcesOf: force per span times the spans).
 void Record(const Study& s, const FlowSolver& solver, Trace* t) {
-  const panto::flow::PanheadGeometry& g = s.c.options.mesh.panhead.geometry;
-  const auto front = solver.Force("strip_front").total(), rear = solver.Force("strip_rear").total(),
-             bracket = solver.Force("bracket").total();
-  t->strips.push_back((front.y() + rear.y()) * g.strip_span_m);
-  t->bracket.push_back(bracket.y() * g.bracket_span_m);
-  t->drag.push_back((front.x() + rear.x()) * g.strip_span_m + bracket.x() * g.bracket_span_m);
+  const panto::flow::PanheadForces f =
+      panto::flow::PanheadForcesOf(solver, s.c.options.mesh.panhead.geometry);
+  t->strips.push_back(f.strip_support.y());
+  t->bracket.push_back(f.bracket.y());
+  t->drag.push_back(f.panhead().x());
 }
 
 Trace Run(const Study& s, const FlowSolver::Checkpoint& start, const Variant& v, int steps) {
   FlowSolver solver = MakeSolver(s, &v);
   solver.Restore(start);
   Trace t;
-  long evaluations = 0;
+  const long evaluations_before = solver.residual_evaluations();
   const double dt = s.dt / v.substeps;
   const auto t0 = std::chrono::steady_clock::now();
   for (int k = 0; k < steps; ++k) {
     for (int j = 0; j < v.substeps; ++j) {
       const panto::flow::StepReport r = solver.Step(dt);
       PANTO_CHECK(!r.failed, v.label + ": step failed: " + r.message);
-      // An extrapolated start evaluates the previous state's residual too (its tolerance's
-      // reference), except on the first step, which has nothing to extrapolate from.
-      evaluations += r.inner_iterations + 1 + r.krylov_iterations + (v.extrapolate ? 1 : 0);
       if (!r.converged) ++t.not_converged;
     }
     Record(s, solver, &t);
   }
   const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   // Per step of the case's dt, whatever the variant's own step.
-  t.evaluations_per_dt = static_cast<double>(evaluations) / steps;
+  t.evaluations_per_dt =
+      static_cast<double>(solver.residual_evaluations() - evaluations_before) / steps;
   t.wall_s_per_dt = wall / steps;
   return t;
 }
