@@ -98,9 +98,10 @@ AeroForces CfdAeroLoads::Advance(const AeroWindow& window) {
     dz[kBracketBody] = window.begin.z_m[b] + f * (window.end.z_m[b] - window.begin.z_m[b]);
     dz[kRoofBody] = window.roof_z_begin_m + f * (window.roof_z_end_m - window.roof_z_begin_m);
     const double step = k == n ? t1 - solver_->time() : dt;
-    const StepReport r = repeat ? solver_->Step(step, motion_->NodesAt(dz),
+    const std::vector<Vec2>& nodes = motion_->NodesAt(dz, solver_->threads());
+    const StepReport r = repeat ? solver_->Step(step, nodes,
                                                 {&last_states_[k - 1], reference_norms_[k - 1]})
-                                : solver_->Step(step, motion_->NodesAt(dz));
+                                : solver_->Step(step, nodes);
     if (!repeat) reference_norms_[k - 1] = r.initial_norm;
     last_states_[k - 1] = solver_->conservative();
     ++steps_;

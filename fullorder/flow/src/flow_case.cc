@@ -498,7 +498,7 @@ FlowRunResult RunFlowCase(const FlowCase& c, const std::string& out_dir, bool pr
     StepReport r;
     if (motion) {
       dz[plunge] = amplitude * std::sin(omega * (solver.time() + dt));
-      r = solver.Step(dt, motion->NodesAt(dz));
+      r = solver.Step(dt, motion->NodesAt(dz, solver.threads()));
     } else {
       r = solver.Step(dt);
     }

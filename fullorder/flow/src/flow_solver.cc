@@ -804,6 +804,7 @@ StepReport FlowSolver::Step(double dt_s, const std::vector<Vec2>& nodes_at_end) 
   PANTO_CHECK(nodes_at_end.size() == old_nodes.size(),
               "moving the flow mesh: " + std::to_string(nodes_at_end.size()) + " nodes given for " +
                   std::to_string(old_nodes.size()));
+#pragma omp parallel for num_threads(threads_) schedule(static)
   for (int fi = 0; fi < mesh_.num_faces(); ++fi) {
     const Face& f = mesh_.face(fi);
     const Vec2 &a = old_nodes[f.nodes[0]], &b = old_nodes[f.nodes[1]];
@@ -967,7 +968,10 @@ void FlowSolver::NewtonKrylovUpdate(double t_new, double linear_tolerance) {
   // finite difference of the unsteady residual F. Vectors of the residual space are scaled as
   // UnsteadyNorm scales them (per variable, per unit area), so the Krylov inner products weigh
   // cells and variables as the convergence test does. Every vector operation runs over the
-  // threads: serial ones would leave the other cores waiting.
+  // threads: serial ones would leave the other cores waiting. Each pass over the cells also
+  // takes the inner product the next step needs (BlockSum's terms update the vectors they
+  // sum): a pass costs about as much as the arithmetic of a small vector operation, and the
+  // per-cell arithmetic, hence the result, is that of separate passes.
   const int m = options_.time.krylov_dimension;
   const int nc = mesh_.num_cells();
   if (static_cast<int>(krylov_v_.size()) != m + 1) {
@@ -982,39 +986,49 @@ void FlowSolver::NewtonKrylovUpdate(double t_new, double linear_tolerance) {
   const State inv_scale_sq = inv_scale.cwiseAbs2();
   auto& W = krylov_weight_;
   Eigen::Matrix4Xd& v0 = krylov_v_[0];
-  ForEachCell(nc, threads_, [&](int c) {
+  auto sum_cells = [&](auto&& term) { return BlockSum(nc, threads_, norm_terms_, term); };
+  const double beta = std::sqrt(sum_cells([&](int c) {
     W.col(c) = inv_scale / mesh_.cell_area(c);
     v0.col(c) = -residual_.col(c).cwiseProduct(W.col(c));
     du_.col(c).setZero();
-  });
-  const double beta = std::sqrt(Dot(v0, v0));
+    return v0.col(c).dot(v0.col(c));
+  }));
   if (!(beta > 0)) return;
-  ForEachCell(nc, threads_, [&](int c) { v0.col(c) /= beta; });
-  // Norm of a vector of the unknowns' space, in acoustic units.
-  auto unknown_norm = [&](const Eigen::Matrix4Xd& x) {
-    return std::sqrt(BlockSum(nc, threads_, norm_terms_,
-                              [&](int c) { return x.col(c).cwiseAbs2().dot(inv_scale_sq); }));
-  };
-  Eigen::MatrixXd h = Eigen::MatrixXd::Zero(m + 1, m);
-  Eigen::VectorXd g = Eigen::VectorXd::Zero(m + 1), cs = Eigen::VectorXd::Zero(m),
-                  sn = Eigen::VectorXd::Zero(m);
+  h_.setZero(m + 1, m);
+  g_.setZero(m + 1);
+  cs_.setZero(m);
+  sn_.setZero(m);
+  auto& h = h_;
+  auto& g = g_;
+  auto& cs = cs_;
+  auto& sn = sn_;
   g[0] = beta;
-  ForEachCell(nc, threads_, [&](int c) {
+  // Norm of the unknowns' state, in acoustic units.
+  const double u_norm = std::sqrt(sum_cells([&](int c) {
     u_base_.col(c) = u_.col(c);
     residual_base_.col(c) = residual_.col(c);
-  });
-  const double u_norm = unknown_norm(u_base_);
+    return u_base_.col(c).cwiseAbs2().dot(inv_scale_sq);
+  }));
+  double scale_vj = 1.0 / beta;  // v_j's normalisation, applied in the pass that reads it
   int j = 0;
   for (; j < m; ++j) {
     // The preconditioner at the residual's own size, where the sweep's flux differences are
     // nearly linear.
-    const Eigen::Matrix4Xd& vj = krylov_v_[j];
-    ForEachCell(nc, threads_,
-                [&](int c) { stage_rhs_.col(c) = beta * vj.col(c).cwiseQuotient(W.col(c)); });
+    Eigen::Matrix4Xd& vj = krylov_v_[j];
+    const bool divide = j == 0;  // v_0 is divided by beta, later vectors multiplied by 1/h
+    ForEachCell(nc, threads_, [&](int c) {
+      if (divide)
+        vj.col(c) /= beta;
+      else
+        vj.col(c) *= scale_vj;
+      stage_rhs_.col(c) = beta * vj.col(c).cwiseQuotient(W.col(c));
+    });
     Eigen::Matrix4Xd& zj = krylov_z_[j];
     LuSgsSweep(stage_rhs_, zj);
-    ForEachCell(nc, threads_, [&](int c) { zj.col(c) /= beta; });
-    const double z_norm = unknown_norm(zj);
+    const double z_norm = std::sqrt(sum_cells([&](int c) {
+      zj.col(c) /= beta;
+      return zj.col(c).cwiseAbs2().dot(inv_scale_sq);
+    }));
     if (!(z_norm > 0)) break;
     const double eps = 1e-7 * (1 + u_norm) / z_norm;
     ForEachCell(nc, threads_, [&](int c) { u_stage_.col(c) = u_base_.col(c) + eps * zj.col(c); });
@@ -1022,20 +1036,30 @@ void FlowSolver::NewtonKrylovUpdate(double t_new, double linear_tolerance) {
     UnsteadyResidual(u_stage_, t_new, residual_);
     freeze_limiter_ = false;
     Eigen::Matrix4Xd& w = krylov_v_[j + 1];
-    ForEachCell(nc, threads_, [&](int c) {
+    h(0, j) = sum_cells([&](int c) {
       w.col(c) = (residual_.col(c) - residual_base_.col(c)).cwiseProduct(W.col(c)) / eps;
+      return w.col(c).dot(v0.col(c));
     });
-    for (int i = 0; i <= j; ++i) {  // modified Gram-Schmidt
-      h(i, j) = Dot(w, krylov_v_[i]);
+    // Modified Gram-Schmidt: removing v_i's part and taking the product with v_i+1 (or the
+    // norm, after the last) in one pass.
+    for (int i = 0; i <= j; ++i) {
       const Eigen::Matrix4Xd& vi = krylov_v_[i];
       const double hij = h(i, j);
-      ForEachCell(nc, threads_, [&](int c) { w.col(c) -= hij * vi.col(c); });
+      if (i < j) {
+        const Eigen::Matrix4Xd& next = krylov_v_[i + 1];
+        h(i + 1, j) = sum_cells([&](int c) {
+          w.col(c) -= hij * vi.col(c);
+          return w.col(c).dot(next.col(c));
+        });
+      } else {
+        h(j + 1, j) = std::sqrt(sum_cells([&](int c) {
+          w.col(c) -= hij * vi.col(c);
+          return w.col(c).dot(w.col(c));
+        }));
+      }
     }
-    h(j + 1, j) = std::sqrt(Dot(w, w));
-    if (h(j + 1, j) > 0) {
-      const double inv = 1.0 / h(j + 1, j);
-      ForEachCell(nc, threads_, [&](int c) { w.col(c) *= inv; });
-    }
+    // A zero norm ends the iteration below (the residual is then met exactly).
+    if (h(j + 1, j) > 0) scale_vj = 1.0 / h(j + 1, j);
     for (int i = 0; i < j; ++i) {  // earlier rotations on the new column
       const double a = h(i, j), b = h(i + 1, j);
       h(i, j) = cs[i] * a + sn[i] * b;
@@ -1055,7 +1079,8 @@ void FlowSolver::NewtonKrylovUpdate(double t_new, double linear_tolerance) {
   }
   krylov_iterations_ += j;
   // du = Z y with H y = g (upper triangular after the rotations).
-  Eigen::VectorXd y = Eigen::VectorXd::Zero(j);
+  y_.setZero(m);  // the first j entries are used; a fixed size keeps the heap out of the step
+  auto& y = y_;
   for (int i = j - 1; i >= 0; --i) {
     double sum = g[i];
     for (int k = i + 1; k < j; ++k) sum -= h(i, k) * y[k];

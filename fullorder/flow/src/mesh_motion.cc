@@ -103,17 +103,18 @@ int MeshMotion::FindBody(const std::string& name) const {
   return -1;
 }
 
-const std::vector<Vec2>& MeshMotion::NodesAt(const std::vector<double>& dz_m) {
+const std::vector<Vec2>& MeshMotion::NodesAt(const std::vector<double>& dz_m, int threads) {
   PANTO_CHECK(dz_m.size() == bodies_.size(), "mesh motion: " + std::to_string(dz_m.size()) +
                                                  " displacements for " +
                                                  std::to_string(bodies_.size()) + " bodies");
   const int nn = static_cast<int>(reference_.size());
+#pragma omp parallel for num_threads(threads) schedule(static)
   for (int n = 0; n < nn; ++n) {
     double dy = 0;
     for (size_t k = 0; k < bodies_.size(); ++k) dy += weights_[k][n] * dz_m[k];
     nodes_[n] = Vec2(reference_[n].x(), reference_[n].y() + dy);
   }
-  const int bad = mesh_->FirstBadCell(nodes_);
+  const int bad = mesh_->FirstBadCell(nodes_, threads);
   if (bad >= 0) {
     // The body that moves this cell's nodes most is the one to blame.
     int culprit = 0;

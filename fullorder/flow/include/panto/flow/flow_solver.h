@@ -229,6 +229,8 @@ class FlowSolver {
   bool freeze_limiter_ = false;  // Evaluate keeps limiter_ (Krylov difference quotients)
   std::vector<Eigen::Matrix4Xd> krylov_v_, krylov_z_;
   Eigen::Matrix4Xd krylov_weight_, stage_rhs_, u_base_, residual_base_;
+  Eigen::MatrixXd h_;                  // GMRES's Hessenberg matrix, rotated to triangular
+  Eigen::VectorXd g_, cs_, sn_, y_;    // its right-hand side, rotations and solution
   Eigen::Matrix4Xd base_flux_x_, base_flux_y_;  // per cell: Euler flux of u_ along x and y
 
   // Workspace, allocated once.

@@ -40,8 +40,9 @@ class MeshMotion {
 
   // Node positions with each body moved up by dz_m[k] from the reference. Throws panto::Error
   // naming the body that moves the offending cell most, with every displacement, if a cell
-  // would be inverted.
-  const std::vector<Vec2>& NodesAt(const std::vector<double>& dz_m);
+  // would be inverted. `threads` share out the nodes and the check (the result is the same for
+  // any count).
+  const std::vector<Vec2>& NodesAt(const std::vector<double>& dz_m, int threads = 1);
 
  private:
   const Mesh* mesh_;
