@@ -1,7 +1,7 @@
 #!/usr/bin/env bash
 # Whole-run timing of the full-order coupled passage (aero_model: cfd) on 2 cores: the paper's
-# tunnel case at 360 km/h on the default panhead mesh (7118 cells, flow step 1e-4 s, windows of
-# 2e-4 s, tight IQN-ILS coupling). Target: the 800 m passage in under 40 minutes.
+# tunnel case at 360 km/h on the default panhead mesh (7118 cells, flow step 5e-5 s, windows of
+# 1e-4 s, tight IQN-ILS coupling). Target: the 800 m passage in under 40 minutes.
 #
 # Usage: bash bench/time_coupled_passage.sh [DISTANCE_M [CASE]]
 #   DISTANCE_M  length of line run (default 800, the whole passage; a shorter run gives the

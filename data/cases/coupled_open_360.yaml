@@ -26,10 +26,12 @@ carbody:
   model: none
 coupling:
   mode: tight
-  window_s: 0.0002
+  # Two flow steps a window: the structure's prediction is then close enough that most windows
+  # converge in one pass, and a repeated pass is what costs (docs/design_notes.md).
+  window_s: 0.0001
   tolerance: 0.001
   max_iterations: 8
   acceleration: iqn_ils
   flow_case: flow_panhead_open_360.yaml
   warmup_s: 0.02
-  checkpoint_every: 500
+  checkpoint_every: 1000          # windows: every 0.1 s

@@ -5,8 +5,8 @@
 #
 # Expected key output: summary.json's coupling block (windows, iterations per window, none at
 # the cap), the lift on strip+support and bracket from the flow as the pantograph passes the
-# portals, the contact force statistics; snapshots.h5 for the reduced models. About 55 min on
-# two cores for the 800 m (projected by bench/time_coupled_passage.sh 20);
+# portals, the contact force statistics; snapshots.h5 for the reduced models. About 35 min on
+# two cores for the 800 m (2108 s measured, docs/verification.md "Speed");
 # docs/paper_comparison.md sets the whole passage beside the paper's Tables 2-5.
 run:
   speed_mps: 100.0
@@ -32,10 +32,12 @@ train:
   include: crh_three_car
 coupling:
   mode: tight
-  window_s: 0.0002
+  # Two flow steps a window: the structure's prediction is then close enough that most windows
+  # converge in one pass, and a repeated pass is what costs (docs/design_notes.md).
+  window_s: 0.0001
   tolerance: 0.001
   max_iterations: 8
   acceleration: iqn_ils
   flow_case: flow_panhead_tunnel_360.yaml   # its inflow is replaced by this run's
   warmup_s: 0.02
-  checkpoint_every: 500
+  checkpoint_every: 1000          # windows: every 0.1 s

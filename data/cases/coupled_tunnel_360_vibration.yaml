@@ -5,9 +5,9 @@
 #
 # Expected key output: summary.json's coupling block (windows, iterations per window, none at
 # the cap), the lift on strip+support and bracket from the flow as the pantograph passes the
-# portals, the contact force statistics; snapshots.h5 for the reduced models. About 40 min on
-# two cores for the 800 m (bench/time_coupled_passage.sh); docs/verification.md says how the
-# 2D section's lift compares with the paper's.
+# portals, the contact force statistics; snapshots.h5 for the reduced models. The 800 m of
+# coupled_tunnel_360.yaml took 35 min on two cores (docs/verification.md, "Speed"), which
+# also says how the 2D section's lift compares with the paper's.
 run:
   speed_mps: 100.0
   distance_m: 800.0
@@ -32,10 +32,12 @@ train:
   include: crh_three_car
 coupling:
   mode: tight
-  window_s: 0.0002
+  # Two flow steps a window: the structure's prediction is then close enough that most windows
+  # converge in one pass, and a repeated pass is what costs (docs/design_notes.md).
+  window_s: 0.0001
   tolerance: 0.001
   max_iterations: 8
   acceleration: iqn_ils
   flow_case: flow_panhead_tunnel_360.yaml   # its inflow is replaced by this run's
   warmup_s: 0.02
-  checkpoint_every: 500
+  checkpoint_every: 1000          # windows: every 0.1 s
