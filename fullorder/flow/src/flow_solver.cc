@@ -947,11 +947,6 @@ void FlowSolver::LuSgsSweep(const Eigen::Matrix4Xd& rhs, Eigen::Matrix4Xd& du) {
   }
 }
 
-double FlowSolver::Dot(const Eigen::Matrix4Xd& a, const Eigen::Matrix4Xd& b) const {
-  return BlockSum(mesh_.num_cells(), threads_, norm_terms_,
-                  [&](int c) { return a.col(c).dot(b.col(c)); });
-}
-
 namespace {
 
 // f(c) for every cell, shared out over the threads.

@@ -194,7 +194,6 @@ class FlowSolver {
   void LuSgsSweep(const Eigen::Matrix4Xd& rhs, Eigen::Matrix4Xd& du);
   // Sets du_ from residual_ = F(u_); GMRES stops at a drop of linear_tolerance.
   void NewtonKrylovUpdate(double t_new, double linear_tolerance);
-  double Dot(const Eigen::Matrix4Xd& a, const Eigen::Matrix4Xd& b) const;
   void ComputePrimitives(const Eigen::Matrix4Xd& u);
   // Sets the incoming characteristic of relaxed boundaries from the current state, or relaxes
   // it over a completed step of dt (false if no boundary is relaxed).
