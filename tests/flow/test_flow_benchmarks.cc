@@ -145,9 +145,10 @@ TEST(FlowBenchmark, PanheadForcesScaleWithTheDynamicPressure) {
 // times 100 m/s over the speed whose Reynolds number is meant). Measured on the default 6 mm
 // body cells with the 5e-5 s step (0.35 s windows): drag/q 0.2666, 0.2657, 0.2622 m^2 and
 // lift/q 0.0173, 0.0151, 0.0110 m^2 at the Reynolds numbers of 300, 360 and 420 km/h (on the
-// earlier 7.5 mm cells: drag/q 0.2693, 0.2678, 0.2747, lift/q -0.0152, -0.0075, -0.0053). Changing the Mach number instead (the same stream 73 K colder,
-// so the Mach number of 420 km/h at the Reynolds number of 360 km/h) moves lift/q to -0.052 m^2, as
-// 420 km/h does: the section's lift depends on the Mach number, not on the Reynolds number
+// earlier 7.5 mm cells: drag/q 0.2693, 0.2678, 0.2747, lift/q -0.0152, -0.0075, -0.0053).
+// Changing the Mach number instead (the same stream 73 K colder, so the Mach number of 420 km/h
+// at the Reynolds number of 360 km/h) moved lift/q to -0.052 m^2 on the 7.5 mm cells, as 420 km/h
+// did: the section's lift depends on the Mach number, not on the Reynolds number
 // (docs/verification.md).
 TEST(FlowBenchmark, PanheadForcesAreIndependentOfTheReynoldsNumber) {
   GasOptions air;
