@@ -1,11 +1,14 @@
 #!/usr/bin/env bash
 # The panhead's refinement study (docs/verification.md): the fixed panhead in the open air,
 # mean and standard deviation of each lift (N), the standard error of the bracket's mean lift
-# and the mean drag, on three meshes (every cell size 1.25 times the default's, the default,
-# 1/1.25 of it), three steps (1e-4, 5e-5, 2.5e-5 s) and three inner convergences, and the mean
+# and the mean drag, on four geometrically similar meshes (every length of the mesh, the bodies'
+# quadrilateral rings included, 1.25 times the next's: 1.25x coarser, the default, 1.25x and
+# 1.25^2 x finer), three steps (1e-4, 5e-5, 2.5e-5 s) and three inner convergences, and the mean
 # forces over the dynamic pressure at 300, 360 and 420 km/h.
 # Usage: bench/panhead_refinement.sh [BUILD_DIR] [END_TIME_S] [STATISTICS_START_S]
 #   ONLY=REGEX in the environment runs only the rows whose name matches (e.g. ONLY='mesh|default').
+#   SLIP_BODIES=1 makes the strips and the bracket slip walls in every row (the no-slip default
+#   against a wall without its numerical boundary layer; docs/verification.md).
 set -euo pipefail
 here=$(cd "$(dirname "$0")/.." && pwd)
 build=${1:-$here/build}
@@ -18,6 +21,9 @@ run() {  # name, overrides...
   local name=$1; shift
   if [ -n "${ONLY:-}" ] && ! [[ $name =~ $ONLY ]]; then return 0; fi
   ran=$((ran + 1))
+  if [ -n "${SLIP_BODIES:-}" ]; then
+    set -- "$@" --set "flow.boundary.slip=[roof, strip_front, strip_rear, bracket]" --set "flow.boundary.wall=[]"
+  fi
   local t0=$(date +%s.%N)
   "$build/apps/panto" flow "$case_file" --out "$out/$name" --quiet --set flow.output.fields_every_s=0 \
     --set flow.time.end_time_s="$end" --set flow.output.statistics_start_s="$start" "$@" >/dev/null
@@ -45,9 +51,13 @@ echo "| run | cells | dt (s) | strip+support lift mean | std | bracket lift mean
 echo "|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|"
 m=flow.mesh.panhead
 ran=0
-run "mesh 1.25x coarser" --set $m.body_size_m=0.0075 --set $m.near_size_m=0.03125 --set $m.far_size_m=0.2375
+run "mesh 1.25x coarser" --set $m.body_size_m=0.0075 --set $m.near_size_m=0.03125 --set $m.far_size_m=0.2375 \
+  --set $m.ring_thickness_m=0.0125
 run "default"
-run "mesh 1.25x finer" --set $m.body_size_m=0.0048 --set $m.near_size_m=0.02 --set $m.far_size_m=0.152
+run "mesh 1.25x finer" --set $m.body_size_m=0.0048 --set $m.near_size_m=0.02 --set $m.far_size_m=0.152 \
+  --set $m.ring_thickness_m=0.008
+run "mesh 1.25^2 x finer" --set $m.body_size_m=0.00384 --set $m.near_size_m=0.016 --set $m.far_size_m=0.1216 \
+  --set $m.ring_thickness_m=0.0064
 run "dt 1e-4" --set flow.time.dt_s=1e-4
 run "dt 2.5e-5" --set flow.time.dt_s=2.5e-5
 run "inner stop at 0.1" --set flow.time.inner_tolerance=0.1
