@@ -10,6 +10,10 @@
 #   SLIP_BODIES=1 makes the strips and the bracket slip walls in every row (the no-slip default
 #   against a wall without its numerical boundary layer; docs/verification.md).
 set -euo pipefail
+case "${SLIP_BODIES:-0}" in
+  0|1) ;;
+  *) echo "panhead_refinement.sh: SLIP_BODIES='$SLIP_BODIES' must be 0 or 1" >&2; exit 1 ;;
+esac
 here=$(cd "$(dirname "$0")/.." && pwd)
 build=${1:-$here/build}
 end=${2:-0.2}
@@ -21,7 +25,7 @@ run() {  # name, overrides...
   local name=$1; shift
   if [ -n "${ONLY:-}" ] && ! [[ $name =~ $ONLY ]]; then return 0; fi
   ran=$((ran + 1))
-  if [ -n "${SLIP_BODIES:-}" ]; then
+  if [ "${SLIP_BODIES:-0}" = 1 ]; then
     set -- "$@" --set "flow.boundary.slip=[roof, strip_front, strip_rear, bracket]" --set "flow.boundary.wall=[]"
   fi
   local t0=$(date +%s.%N)
