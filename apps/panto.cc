@@ -12,13 +12,19 @@
 
 #include <CLI/CLI.hpp>
 
+#include "panto/cases/case.h"
+#include "panto/cases/flow_run.h"
+#include "panto/cases/models.h"
+#include "panto/cases/paper_report.h"
+#include "panto/cases/run.h"
+#include "panto/cases/track.h"
+#include "panto/cases/tunnel_run.h"
+#include "panto/cases/verification.h"
 #include "panto/core/error.h"
+#include "panto/core/io.h"
 #include "panto/core/keys.h"
-#include "panto/coupling/case.h"
-#include "panto/coupling/coupled_run.h"
-#include "panto/coupling/paper_report.h"
-#include "panto/coupling/run.h"
-#include "panto/coupling/verification.h"
+#include "panto/core/threads.h"
+#include "panto/flow/cfd_aero.h"
 #include "panto/flow/flow_case.h"
 
 namespace {
@@ -26,12 +32,25 @@ namespace {
 constexpr int kExitFailure = 1;
 constexpr int kExitBadInput = 2;
 
-void PrintStatisticsLine(const nlohmann::json& signals, const char* name, const char* unit) {
-  if (!signals.contains(name)) return;
-  const auto& s = signals[name];
-  std::printf("  %-20s max %11.5g  min %11.5g  mean %11.5g  std %11.5g  %s\n", name,
-              s["max"].get<double>(), s["min"].get<double>(), s["mean"].get<double>(),
-              s["std"].get<double>(), unit);
+// How the flow's loops are run: threads and the OpenMP wait policy (docs/user_guide.md,
+// "Performance").
+void PrintThreads(int requested) {
+  const panto::ThreadChoice choice = panto::DefaultThreads();
+  const std::string threads =
+      requested > 0 ? std::to_string(requested) + " (flow.time.threads)" : choice.Describe();
+  std::printf("threads: %s; OpenMP wait: %s\n", threads.c_str(),
+              panto::ChooseWaitPolicy().Describe().c_str());
+}
+
+void PrintStatisticsLine(const panto::RunSummary& r, const char* name, const char* unit) {
+  const panto::SignalSummary* s = r.Signal(name);
+  if (!s) return;
+  std::printf("  %-20s max %11.5g  min %11.5g  mean %11.5g  std %11.5g  %s\n", name, s->stats.max,
+              s->stats.min, s->stats.mean, s->stats.std, unit);
+}
+
+void PrintWarnings(const std::vector<std::string>& warnings) {
+  for (const auto& w : warnings) std::fprintf(stderr, "panto: warning: %s\n", w.c_str());
 }
 
 // Loads the case, fills in the default output folder out/<case><suffix> and, unless quiet,
@@ -47,6 +66,45 @@ panto::Case LoadAndAnnounce(const char* command, const std::string& case_path,
     std::fflush(stdout);
   }
   return c;
+}
+
+void PrintWindowed(const panto::WindowedRunInfo& w) {
+  const panto::CouplingCounters& k = w.run.coupling;
+  std::printf(
+      "coupling %s (%s): %ld windows, %.2f iterations per window (max %d), %ld at the cap of %d\n",
+      panto::NameOf(panto::CouplingModeNames(), w.options.mode).c_str(),
+      panto::NameOf(panto::AccelerationNames(), w.options.acceleration.kind).c_str(), k.windows,
+      k.mean_iterations(), k.max_iterations, k.windows_at_cap, w.options.max_iterations);
+  std::printf("  %s:", w.model.c_str());
+  for (const auto& c : w.run.model)
+    std::printf(c.integer ? " %s %.0f" : " %s %.4g", c.name.c_str(), c.value);
+  std::printf("\n");
+  if (k.windows_at_cap > 0)
+    std::fprintf(stderr,
+                 "panto: warning: %ld coupling windows reached the iteration cap "
+                 "(largest residual %.3g); summary.json lists them\n",
+                 k.windows_at_cap, k.max_residual);
+}
+
+void PrintRun(const panto::RunSummary& r) {
+  std::printf("%s\n", r.passage.BriefReport().c_str());
+  if (r.windowed) PrintWindowed(*r.windowed);
+  if (!r.signals.empty()) {
+    PrintStatisticsLine(r, "contact_force", "N");
+    PrintStatisticsLine(r, "strip_displacement", "m");
+    PrintStatisticsLine(r, "strip_acceleration", "m/s^2");
+    PrintStatisticsLine(r, "lift_panhead", "N");
+  }
+  if (r.contact_force && r.en50367) {
+    const auto& cf = r.contact_force->stats;
+    const auto& en = *r.en50367;
+    std::printf("  contact force: mean+3s %.2f N, mean-3s %.2f N, loss of contact %.3f %%\n",
+                cf.stat_max, cf.stat_min, cf.loss_percent);
+    std::printf("  EN 50367 at %.0f km/h: mean %.2f <= %.3f N %s, std %.2f <= %.3f N %s: %s\n",
+                en.speed_kmh, cf.basic.mean, en.fm_limit_n, en.mean_ok ? "yes" : "NO", cf.basic.std,
+                en.sigma_limit_n, en.sigma_ok ? "yes" : "NO", en.pass ? "pass" : "FAIL");
+  }
+  PrintWarnings(r.warnings);
 }
 
 int Run(const std::string& case_path, const std::vector<std::string>& overrides,
@@ -66,114 +124,102 @@ int Run(const std::string& case_path, const std::vector<std::string>& overrides,
   } else {
     c = LoadAndAnnounce("run", case_path, overrides, "", quiet, &out_dir);
   }
+  if (!quiet && c.options.windowed()) PrintThreads(0);
   const panto::RunResult r =
       panto::RunCase(c, out_dir, /*progress=*/!quiet, /*resume=*/!resume_dir.empty());
-  const auto& j = r.summary;
-  std::printf("%s\n", r.passage.BriefReport().c_str());
-  if (j.contains("coupling") && j["coupling"].contains("windows_at_cap")) {
-    const auto& k = j["coupling"];
-    std::printf(
-        "coupling %s (%s): %ld windows, %.2f iterations per window (max %d), %ld at the "
-        "cap of %d, %ld flow steps on %d cells\n",
-        k["mode"].get<std::string>().c_str(), k["acceleration"].get<std::string>().c_str(),
-        k["windows"].get<long>(), k["mean_iterations"].get<double>(),
-        k["max_iterations"].get<int>(), k["windows_at_cap"].get<long>(),
-        k["max_iterations_allowed"].get<int>(), k["flow_steps"].get<long>(),
-        k["flow_cells"].get<int>());
-    if (k["windows_at_cap"].get<long>() > 0)
-      std::fprintf(stderr,
-                   "panto: warning: %ld coupling windows reached the iteration cap "
-                   "(largest residual %.3g); summary.json lists them\n",
-                   k["windows_at_cap"].get<long>(), k["max_residual_at_cap"].get<double>());
-    if (k.value("flow_halved_updates", 0L) > 0)
-      std::fprintf(stderr,
-                   "panto: warning: %ld inner updates of the flow were halved to keep density "
-                   "and pressure positive\n",
-                   k["flow_halved_updates"].get<long>());
-  }
-  if (j.contains("signals")) {
-    const auto& s = j["signals"];
-    PrintStatisticsLine(s, "contact_force", "N");
-    PrintStatisticsLine(s, "strip_displacement", "m");
-    PrintStatisticsLine(s, "strip_acceleration", "m/s^2");
-    PrintStatisticsLine(s, "lift_panhead", "N");
-    const auto& cf = s["contact_force"];
-    const auto& en = j["en50367"];
-    std::printf("  contact force: mean+3s %.2f N, mean-3s %.2f N, loss of contact %.3f %%\n",
-                cf["stat_max"].get<double>(), cf["stat_min"].get<double>(),
-                cf["loss_percent"].get<double>());
-    std::printf("  EN 50367 at %.0f km/h: mean %.2f <= %.3f N %s, std %.2f <= %.3f N %s: %s\n",
-                en["speed_kmh"].get<double>(), en["mean"].get<double>(),
-                en["fm_limit"].get<double>(), en["mean_ok"].get<bool>() ? "yes" : "NO",
-                en["std"].get<double>(), en["sigma_limit"].get<double>(),
-                en["sigma_ok"].get<bool>() ? "yes" : "NO",
-                en["pass"].get<bool>() ? "pass" : "FAIL");
-  }
-  for (const auto& w : r.warnings) std::fprintf(stderr, "panto: warning: %s\n", w.c_str());
+  PrintRun(r.summary);
+  if (!r.summary.ok())
+    std::fprintf(stderr, "panto: run failed: %s\n", r.summary.outcome.failure.c_str());
   std::printf("wrote %s/\n", out_dir.c_str());
-  return r.passage.ok() ? 0 : kExitFailure;
+  return r.summary.ok() ? 0 : kExitFailure;
 }
 
 int Track(const std::string& case_path, const std::vector<std::string>& overrides,
           std::string out_dir, bool quiet) {
   const panto::Case c = LoadAndAnnounce("track", case_path, overrides, "_track", quiet, &out_dir);
   const panto::TrackResult r = panto::RunTrack(c, out_dir);
-  const auto& j = r.summary;
-  const auto& irr = j["irregularity"];
+  const panto::TrackSummary& s = r.summary;
   std::printf(
       "track %s (seed %d): sigma %.3f mm over the run, %.3f mm from the spectrum's integral\n",
-      irr["spectrum"].get<std::string>().c_str(), irr["seed"].get<int>(),
-      1e3 * irr["sigma_m"].get<double>(), 1e3 * irr["sigma_target_m"].get<double>());
-  for (const auto& m : j["vehicle_modes"]) {
-    if (m["name"] == "wheelset") continue;
+      s.spectrum.c_str(), s.seed, 1e3 * s.sigma_m, 1e3 * s.sigma_target_m);
+  for (const auto& m : s.vehicle_modes) {
+    if (m.name == "wheelset") continue;
     std::printf("  mode %-13s %7.3f Hz undamped, %7.3f Hz damped, damping ratio %.3f\n",
-                m["name"].get<std::string>().c_str(), m["undamped_hz"].get<double>(),
-                m["damped_hz"].get<double>(), m["damping_ratio"].get<double>());
+                m.name.c_str(), m.undamped_hz, m.damped_hz, m.damping_ratio);
   }
-  if (j.contains("roof")) {
-    const auto& roof = j["roof"];
+  if (s.roof) {
     std::printf("roof at the pantograph: acceleration rms %.4f m/s^2, peak %.4f m/s^2; dominant",
-                roof["acceleration_rms_mps2"].get<double>(),
-                roof["acceleration_peak_mps2"].get<double>());
-    for (const auto& f : roof["dominant_frequencies_hz"]) std::printf(" %.2f", f.get<double>());
+                s.roof->acceleration_rms_mps2, s.roof->acceleration_peak_mps2);
+    for (double f : s.roof->dominant_frequencies_hz) std::printf(" %.2f", f);
     std::printf(" Hz\n");
   }
-  std::printf("vehicle: %ld steps, %.3f s wall\n", j["vehicle_integrator"]["steps"].get<long>(),
-              j["vehicle_integrator"]["wall_time_s"].get<double>());
-  for (const auto& w : r.warnings) std::fprintf(stderr, "panto: warning: %s\n", w.c_str());
+  std::printf("vehicle: %ld steps, %.3f s wall\n", s.integrator.steps, s.vehicle_wall_time_s);
+  PrintWarnings(s.warnings);
+  if (!s.outcome.ok) std::fprintf(stderr, "panto: track failed: %s\n", s.outcome.failure.c_str());
   std::printf("wrote %s/\n", out_dir.c_str());
-  return j["status"] == "success" ? 0 : kExitFailure;
+  return s.outcome.ok ? 0 : kExitFailure;
 }
 
 int Tunnel(const std::string& case_path, const std::vector<std::string>& overrides,
            std::string out_dir, bool quiet) {
   const panto::Case c = LoadAndAnnounce("tunnel", case_path, overrides, "_tunnel", quiet, &out_dir);
   const panto::TunnelResult r = panto::RunTunnel(c, out_dir);
-  const auto& j = r.summary;
-  for (const auto& p : j["probes"])
+  const panto::TunnelReport& t = r.summary.report;
+  for (const auto& p : t.probes)
     std::printf("  probe %6.1f m: nose-entry wave %8.1f Pa, max %8.1f Pa, min %8.1f Pa\n",
-                p["position_m"].get<double>(), p["nose_entry_wave_pa"].get<double>(),
-                p["max_gauge_pa"].get<double>(), p["min_gauge_pa"].get<double>());
-  const auto& th = j["theory"];
+                p.position_m, p.nose_entry_wave_pa, p.max_gauge_pa, p.min_gauge_pa);
   std::printf(
       "  classical theory (lossless, no friction): nose-entry wave %.1f Pa, annulus u_rel %.2f "
       "m/s\n",
-      th["nose_entry_wave_pa"].get<double>(), th["annulus_u_rel_mps"].get<double>());
-  const auto& pa = j["pantograph"];
+      t.theory_nose_entry_wave_pa, t.theory_annulus_u_rel_mps);
   std::printf("  pantograph: p - p_atm in [%.1f, %.1f] Pa, u_rel in [%.2f, %.2f] m/s\n",
-              pa["min_gauge_pa"].get<double>(), pa["max_gauge_pa"].get<double>(),
-              pa["u_rel_min_mps"].get<double>(), pa["u_rel_max_mps"].get<double>());
-  const auto& tr = j["train"];
+              t.pantograph_min_gauge_pa, t.pantograph_max_gauge_pa, t.u_rel_min_mps,
+              t.u_rel_max_mps);
   std::printf(
       "  largest pressure change on the train %.1f Pa (%.0f m from the nose) <= %.0f Pa (TSI): "
       "%s\n",
-      tr["largest_pressure_change_pa"].get<double>(), tr["at_from_nose_m"].get<double>(),
-      tr["tsi_limit_pa"].get<double>(), tr["pass"].get<bool>() ? "pass" : "FAIL");
-  std::printf("  1D flow: %d cells, %ld steps, %.3f s wall\n", j["grid"]["cells"].get<int>(),
-              j["grid"]["steps"].get<long>(), j["grid"]["wall_time_s"].get<double>());
-  for (const auto& w : r.warnings) std::fprintf(stderr, "panto: warning: %s\n", w.c_str());
+      t.largest_pressure_change_pa, t.at_from_nose_m, t.tsi_limit_pa, t.tsi_pass ? "pass" : "FAIL");
+  std::printf("  1D flow: %d cells, %ld steps, %.3f s wall\n", t.grid.cells, t.grid.steps,
+              t.grid.wall_time_s);
+  PrintWarnings(r.summary.warnings);
   std::printf("wrote %s/\n", out_dir.c_str());
   return 0;
+}
+
+void PrintFlow(const panto::FlowRunSummary& s) {
+  std::printf(
+      "flow: %s; %d cells; %zu steps to t = %.6g s, inner iterations mean %.1f max %d, "
+      "%d steps not converged; %.1f s wall on %d threads\n",
+      s.outcome.ok ? "success" : "failed", s.cells, s.steps, s.end_time_s, s.inner_iterations_mean,
+      s.inner_iterations_max, s.steps_not_converged, s.wall_time_s, s.threads);
+  std::printf("  Mach %.3f, Reynolds %.4g (reference length %.4g m, velocity %.4g m/s)\n", s.mach,
+              s.reynolds, s.reference_length_m, s.reference_velocity_mps);
+  for (const auto& g : s.groups)
+    std::printf(
+        "  %-10s cd mean %8.4f max %8.4f | cl mean %8.4f max %8.4f min %8.4f | "
+        "lift frequency %.4g Hz, Strouhal %.4f\n",
+        g.group.c_str(), g.cd.stats.mean, g.cd.stats.max, g.cl.stats.mean, g.cl.stats.max,
+        g.cl.stats.min, g.lift_frequency_hz, g.strouhal);
+  for (const auto& p : s.parts)
+    std::printf(
+        "  %-13s lift mean %8.2f std %7.2f max %8.2f min %8.2f N, dominant %.4g Hz | drag mean "
+        "%8.2f N\n",
+        p.part.c_str(), p.lift_n.stats.mean, p.lift_n.stats.std, p.lift_n.stats.max,
+        p.lift_n.stats.min, p.lift_frequency_hz, p.drag_n.stats.mean);
+  if (s.plunge && s.plunge->aero_damping_n_s_per_m)
+    std::printf("  plunge of %s: aerodynamic damping %.4g N s/m (mean power %.4g W)\n",
+                s.plunge->body.c_str(), *s.plunge->aero_damping_n_s_per_m, *s.plunge->mean_power_w);
+  if (s.steps_not_converged > 0)
+    std::fprintf(stderr,
+                 "panto: warning: %d steps ended at flow.time.max_inner before the inner "
+                 "residual fell by flow.time.inner_tolerance (see steps.csv)\n",
+                 s.steps_not_converged);
+  if (s.inner_updates_halved > 0)
+    std::fprintf(stderr,
+                 "panto: warning: %d inner updates were halved to keep density and pressure "
+                 "positive\n",
+                 s.inner_updates_halved);
+  if (!s.outcome.ok) std::fprintf(stderr, "panto: flow failed: %s\n", s.outcome.failure.c_str());
 }
 
 int Flow(const std::string& case_path, const std::vector<std::string>& overrides,
@@ -183,63 +229,15 @@ int Flow(const std::string& case_path, const std::vector<std::string>& overrides
   if (!quiet) {
     std::printf("panto flow: case %s (%s)\neffective parameters:\n%s", c.name.c_str(),
                 c.source.c_str(), c.effective.c_str());
+    PrintThreads(c.options.flow.time.threads);
     std::fflush(stdout);
   }
   const panto::InflowSource inflow = panto::MakeFlowCaseInflow(c);
-  const panto::flow::FlowRunResult r =
-      panto::flow::RunFlowCase(c, out_dir, /*progress=*/!quiet, inflow.flow.get());
-  const auto& j = r.summary;
-  std::printf(
-      "flow: %s; %d cells; %zu steps to t = %.6g s, inner iterations mean %.1f max %d, "
-      "%d steps not converged; %.1f s wall on %d threads\n",
-      j["status"].get<std::string>().c_str(), j["mesh"]["cells"].get<int>(),
-      j["steps"].get<size_t>(), j["end_time_s"].get<double>(),
-      j["inner_iterations_mean"].get<double>(), j["inner_iterations_max"].get<int>(),
-      j["steps_not_converged"].get<int>(), j["wall_time_s"].get<double>(), j["threads"].get<int>());
-  std::printf("  Mach %.3f, Reynolds %.4g (reference length %.4g m, velocity %.4g m/s)\n",
-              j["reference"]["mach"].get<double>(), j["reference"]["reynolds"].get<double>(),
-              j["reference"]["length_m"].get<double>(),
-              j["reference"]["velocity_mps"].get<double>());
-  if (j.contains("forces"))
-    for (const auto& [group, f] : j["forces"].items())
-      std::printf(
-          "  %-10s cd mean %8.4f max %8.4f | cl mean %8.4f max %8.4f min %8.4f | "
-          "lift frequency %.4g Hz, Strouhal %.4f\n",
-          group.c_str(), f["cd"]["mean"].get<double>(), f["cd"]["max"].get<double>(),
-          f["cl"]["mean"].get<double>(), f["cl"]["max"].get<double>(), f["cl"]["min"].get<double>(),
-          f["lift_frequency_hz"].get<double>(), f["strouhal"].get<double>());
-  if (j.contains("panhead")) {
-    const auto& p = j["panhead"];
-    for (const char* part : {"strip_support", "bracket", "panhead"}) {
-      const auto& lift = p[std::string("lift_") + part + "_n"];
-      const auto& drag = p[std::string("drag_") + part + "_n"];
-      std::printf(
-          "  %-13s lift mean %8.2f std %7.2f max %8.2f min %8.2f N, dominant %.4g Hz | drag mean "
-          "%8.2f N\n",
-          part, lift["mean"].get<double>(), lift["std"].get<double>(), lift["max"].get<double>(),
-          lift["min"].get<double>(), p[std::string("lift_") + part + "_frequency_hz"].get<double>(),
-          drag["mean"].get<double>());
-    }
-    if (p.contains("plunge") && p["plunge"].contains("aero_damping_n_s_per_m"))
-      std::printf("  plunge of %s: aerodynamic damping %.4g N s/m (mean power %.4g W)\n",
-                  p["plunge"]["body"].get<std::string>().c_str(),
-                  p["plunge"]["aero_damping_n_s_per_m"].get<double>(),
-                  p["plunge"]["mean_power_w"].get<double>());
-  }
-  if (j["steps_not_converged"].get<int>() > 0)
-    std::fprintf(stderr,
-                 "panto: warning: %d steps ended at flow.time.max_inner before the inner "
-                 "residual fell by flow.time.inner_tolerance (see steps.csv)\n",
-                 j["steps_not_converged"].get<int>());
-  if (j["inner_updates_halved"].get<int>() > 0)
-    std::fprintf(stderr,
-                 "panto: warning: %d inner updates were halved to keep density and pressure "
-                 "positive\n",
-                 j["inner_updates_halved"].get<int>());
-  if (!r.ok)
-    std::fprintf(stderr, "panto: flow failed: %s\n", j["failure"].get<std::string>().c_str());
+  const panto::FlowRunResult r =
+      panto::RunFlowCase(c, out_dir, /*progress=*/!quiet, inflow.flow.get());
+  PrintFlow(r.summary);
   std::printf("wrote %s/\n", out_dir.c_str());
-  return r.ok ? 0 : kExitFailure;
+  return r.ok() ? 0 : kExitFailure;
 }
 
 int Validate(const std::string& case_path, const std::vector<std::string>& overrides, bool quiet) {
@@ -260,17 +258,18 @@ int Keys(bool markdown) {
     std::fputs(panto::CaseReferenceMarkdown().c_str(), stdout);
     return 0;
   }
-  panto::CaseOptions defaults;
-  panto::KeySchema schema;
-  panto::BindKeys(schema, &defaults);
-  for (const auto& k : schema.Keys())
-    std::printf("%-40s %-8s default %-22s %s. Allowed: %s\n", k.name.c_str(),
-                k.unit == "-" ? "" : k.unit.c_str(), k.default_text.c_str(), k.doc.c_str(),
-                k.allowed_text.c_str());
+  auto print = [](const std::vector<panto::KeyInfo>& keys) {
+    for (const auto& k : keys)
+      std::printf("%-40s %-8s default %-22s %s. Allowed: %s\n", k.name.c_str(),
+                  k.unit == "-" ? "" : k.unit.c_str(), k.default_text.c_str(), k.doc.c_str(),
+                  k.allowed_text.c_str());
+  };
+  std::printf("# case files (panto run, track, tunnel)\n");
+  print(panto::CaseKeys());
+  std::printf("\n# flow case files (panto flow, and coupling.flow_case of run.aero_model cfd)\n");
+  print(panto::FlowCaseKeys());
   return 0;
 }
-
-}  // namespace
 
 // `panto verify`: the verification ladder, as a table and DIR/verify.json.
 int Verify(const std::vector<std::string>& names, std::string out_dir, bool list) {
@@ -293,7 +292,7 @@ int Verify(const std::vector<std::string>& names, std::string out_dir, bool list
   panto::OpenRunDirectory(out_dir);
   std::printf("%-36s %14s %14s %12s %-9s %s\n", "check", "measured", "expected", "tolerance", "",
               "pass");
-  nlohmann::json all = nlohmann::json::array();
+  std::vector<panto::CheckResult> results;
   bool every = true;
   for (const auto* check : chosen) {
     panto::CheckResult r;
@@ -309,16 +308,10 @@ int Verify(const std::vector<std::string>& names, std::string out_dir, bool list
                 r.tolerance, r.comparison.c_str(), r.pass ? "pass" : "FAIL");
     std::printf("    %s%s%s\n", r.detail.c_str(), r.unit.empty() ? "" : "; unit: ", r.unit.c_str());
     std::fflush(stdout);
-    all.push_back({{"name", r.name},
-                   {"measured", r.measured},
-                   {"expected", r.expected},
-                   {"tolerance", r.tolerance},
-                   {"comparison", r.comparison},
-                   {"unit", r.unit},
-                   {"detail", r.detail},
-                   {"pass", r.pass}});
+    results.push_back(r);
   }
-  panto::WriteJsonAtomic((std::filesystem::path(out_dir) / "verify.json").string(), all);
+  panto::WriteJsonAtomic((std::filesystem::path(out_dir) / "verify.json").string(),
+                         panto::VerificationJson(results));
   std::printf("%s: %zu checks, wrote %s/verify.json\n", every ? "all pass" : "FAILURES",
               chosen.size(), out_dir.c_str());
   return every ? 0 : kExitFailure;
@@ -335,7 +328,12 @@ int Report(const std::vector<std::string>& dirs, const std::string& out_file) {
   return 0;
 }
 
+}  // namespace
+
 int main(int argc, char** argv) {
+  // Before any OpenMP region: a passive wait unless the user chose one (panto/core/threads.h).
+  panto::ApplyWaitPolicy(argv);
+
   CLI::App app{
       "panto: pantograph-catenary dynamics of a high-speed train, in the open air and "
       "in tunnels"};
@@ -404,7 +402,8 @@ int main(int argc, char** argv) {
       ->check(CLI::ExistingDirectory);
   report->add_option("--out,-o", report_file, "Also write the report to this file");
 
-  auto* keys = app.add_subcommand("keys", "List every case-file key with unit, default and range");
+  auto* keys = app.add_subcommand(
+      "keys", "List every key of case files and flow case files with unit, default and range");
   keys->add_flag("--markdown", markdown, "Print the reference page (docs/case_reference.md)");
 
   try {

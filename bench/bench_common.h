@@ -5,7 +5,9 @@
 
 #include <string>
 
-#include "panto/coupling/run.h"
+#include "panto/cases/run.h"
+#include "panto/cases/track.h"
+#include "panto/cases/tunnel_run.h"
 
 namespace panto::bench {
 
@@ -20,7 +22,7 @@ inline void RunExample(benchmark::State& state, const char* name) {
   for (auto _ : state) {
     const RunResult r = RunCase(c, "");
     benchmark::DoNotOptimize(r.summary);
-    steps = r.passage.integrator.steps;
+    steps = r.summary.passage.integrator.steps;
   }
   state.counters["cvode_steps"] = static_cast<double>(steps);
 }

@@ -9,7 +9,7 @@ static void BM_TrackAndVehicle360(benchmark::State& state) {
   for (auto _ : state) {
     const panto::TrackResult r = panto::RunTrack(c, "");
     benchmark::DoNotOptimize(r.summary);
-    steps = r.summary["vehicle_integrator"]["steps"].get<long>();
+    steps = r.summary.integrator.steps;
   }
   state.counters["cvode_steps"] = static_cast<double>(steps);
 }

@@ -9,7 +9,7 @@ static void BM_TunnelPassage360(benchmark::State& state) {
   for (auto _ : state) {
     const panto::TunnelResult r = panto::RunTunnel(c, "");
     benchmark::DoNotOptimize(r.summary);
-    steps = r.summary["grid"]["steps"].get<long>();
+    steps = r.summary.report.grid.steps;
   }
   state.counters["flow_steps"] = static_cast<double>(steps);
 }

@@ -1,4 +1,6 @@
-# panto::core — shared primitives: errors, case-file keys, statistics, spectra, I/O, CVODE.
+# panto::core — shared primitives: errors, case-file keys, statistics, spectra, I/O, CVODE,
+# threads, and the vocabulary every model shares (inflow, roof motion, aerodynamic forces, the
+# load-model interfaces and their registry).
 
 file(GLOB_RECURSE panto_data_files CONFIGURE_DEPENDS "${PROJECT_SOURCE_DIR}/data/*.yaml")
 set(embedded_cc "${CMAKE_CURRENT_BINARY_DIR}/embedded_data.cc")
@@ -11,6 +13,9 @@ add_custom_command(
 
 add_library(panto_core
   src/error.cc
+  src/aero.cc
+  src/load_models.cc
+  src/threads.cc
   src/keys.cc
   src/case_file.cc
   src/io.cc

@@ -1,6 +1,9 @@
-# panto::fullorder — the full-order models, one folder each, in one library:
-#   multibody/ (pantograph, base excitation), catenary/ (eq. 2), aero/ (load models),
-#   tunnel/ (inflow), flow/ (2D Navier-Stokes finite volumes, Gmsh meshes), vehicle/ (track irregularity, car body -> roof motion), coupling/ (cases, passage driver, run directory).
+# panto::fullorder — the full-order physics, one folder each, in one library:
+#   multibody/ (pantograph, base excitation), catenary/ (eq. 2), aero/ (the instantaneous load
+#   models), tunnel/ (inflow), flow/ (2D Navier-Stokes finite volumes, Gmsh meshes, the cfd
+#   load model), vehicle/ (track irregularity, car body -> roof motion), coupling/ (the passage
+#   integrator, the coupling driver and its accelerators, the windowed passage).
+# It depends on core only: the composition root above it is cases/.
 add_library(panto_fullorder
   catenary/src/catenary.cc
   multibody/src/pantograph_options.cc
@@ -16,14 +19,8 @@ add_library(panto_fullorder
   vehicle/src/carbody.cc
   coupling/src/acceleration.cc
   coupling/src/coupling_driver.cc
-  coupling/src/coupled_run.cc
-  coupling/src/verification.cc
-  coupling/src/model_checks.cc
-  coupling/src/paper_report.cc
-  coupling/src/case.cc
   coupling/src/passage.cc
-  coupling/src/run.cc
-  coupling/src/tunnel_run.cc
+  coupling/src/windowed_passage.cc
   flow/src/gas.cc
   flow/src/mesh.cc
   flow/src/mesh_motion.cc

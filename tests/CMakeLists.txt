@@ -3,22 +3,29 @@
 #   verification/  physics: eigenfrequencies from simulated signals, energy conservation,
 #                  located contact events, frequency response, cross-model agreement
 #   regression/    the example cases' key numbers against reviewed answer files
-#   cli/           the command line: bad input gives one line, exit 2, no complete-looking output
+#   cases/         the composition root: load models registered from outside the model layers
+#   cli/           the command line: bad input gives one line, exit 2, no complete-looking output;
+#                  the layers' include directions
 # Every test here runs in the default suite; anything longer than a minute carries the label
 # `long` and is left out by `ctest -LE long`.
 
+# One thread a test: with one thread an OpenMP region has no barrier to wait at, and panto
+# itself sets a passive wait for any run that asks for more (core/threads.h).
+set(panto_test_environment "OMP_NUM_THREADS=1")
+
 function(panto_gtest name)
   add_executable(${name} ${ARGN})
-  target_link_libraries(${name} PRIVATE panto::fullorder GTest::gtest GTest::gtest_main
+  target_link_libraries(${name} PRIVATE panto::cases GTest::gtest GTest::gtest_main
                                         $<BUILD_INTERFACE:panto_warnings>)
   target_compile_definitions(${name} PRIVATE
     PANTO_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
     PANTO_BINARY="$<TARGET_FILE:panto>")
   target_compile_options(${name} PRIVATE -Wno-conversion)
-  # ctest -j runs several tests at once; OpenMP threads that outnumber the cores would spend
-  # their time spinning at barriers (docs/user_guide.md), so the tests' threads wait passively.
-  gtest_discover_tests(${name} PROPERTIES LABELS "${name}" DISCOVERY_TIMEOUT 60
-                       ENVIRONMENT OMP_WAIT_POLICY=PASSIVE)
+  # ctest -j runs as many tests at once as there are cores: each takes one thread, so threads
+  # times tests never exceed the cores (docs/user_guide.md, "Performance").
+  # (PROPERTIES last: words after DISCOVERY_TIMEOUT 60 would be dropped, not set.)
+  gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60
+                       PROPERTIES LABELS "${name}" ENVIRONMENT "${panto_test_environment}")
 endfunction()
 
 panto_gtest(unit_tests
@@ -49,16 +56,32 @@ panto_gtest(verification_tests
 panto_gtest(coupling_tests coupling/test_coupling_driver.cc coupling/test_coupled_run.cc
   coupling/test_paper_report.cc)
 
-panto_gtest(regression_tests regression/test_regression.cc)
+panto_gtest(regression_tests regression/test_regression.cc regression/test_bitwise.cc)
+target_compile_definitions(regression_tests PRIVATE PANTO_EXACT=0)
+# The same bitwise answers compared exactly: `ctest -L bitwise` (outside the default set only
+# for its label: it takes seconds).
+add_executable(regression_bitwise_tests regression/test_bitwise.cc)
+target_link_libraries(regression_bitwise_tests PRIVATE panto::cases GTest::gtest GTest::gtest_main
+                                                       $<BUILD_INTERFACE:panto_warnings>)
+target_compile_definitions(regression_bitwise_tests PRIVATE PANTO_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
+                                                            PANTO_EXACT=1)
+target_compile_options(regression_bitwise_tests PRIVATE -Wno-conversion)
+gtest_discover_tests(regression_bitwise_tests TEST_PREFIX "exact." PROPERTIES LABELS bitwise
+                     DISCOVERY_TIMEOUT 60)
+
+panto_gtest(cases_tests cases/test_load_model_registry.cc)
 
 add_test(NAME cli.bad_input
          COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli/test_bad_input.sh $<TARGET_FILE:panto>
                  ${PROJECT_SOURCE_DIR})
-set_tests_properties(cli.bad_input PROPERTIES LABELS cli ENVIRONMENT OMP_WAIT_POLICY=PASSIVE)
+set_tests_properties(cli.bad_input PROPERTIES LABELS cli ENVIRONMENT "${panto_test_environment}")
+add_test(NAME cli.layering
+         COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli/test_layering.sh ${PROJECT_SOURCE_DIR})
+set_tests_properties(cli.layering PROPERTIES LABELS cli)
 add_test(NAME cli.run_examples
          COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli/test_run_examples.sh $<TARGET_FILE:panto>
                  ${PROJECT_SOURCE_DIR})
-set_tests_properties(cli.run_examples PROPERTIES LABELS cli ENVIRONMENT OMP_WAIT_POLICY=PASSIVE)
+set_tests_properties(cli.run_examples PROPERTIES LABELS cli ENVIRONMENT "${panto_test_environment}")
 
 panto_gtest(flow_tests
   flow/test_flow_mesh.cc
@@ -70,7 +93,7 @@ panto_gtest(flow_tests
 
 # Published benchmarks of the flow solver: minutes each, label `long` (not in the default suite).
 add_executable(flow_benchmark_tests flow/test_flow_benchmarks.cc)
-target_link_libraries(flow_benchmark_tests PRIVATE panto::fullorder GTest::gtest GTest::gtest_main
+target_link_libraries(flow_benchmark_tests PRIVATE panto::cases GTest::gtest GTest::gtest_main
                                                    $<BUILD_INTERFACE:panto_warnings>)
 target_compile_definitions(flow_benchmark_tests PRIVATE PANTO_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 gtest_discover_tests(flow_benchmark_tests PROPERTIES LABELS long TIMEOUT 3600 DISCOVERY_TIMEOUT 60)

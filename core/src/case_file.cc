@@ -151,4 +151,6 @@ void CaseFile::ApplyTo(const KeySchema& schema) const {
   for (const auto& v : values_) schema.Assign(v.key, v.node, v.origin);
 }
 
+std::string CurrentDirectory() { return std::filesystem::current_path().string(); }
+
 }  // namespace panto

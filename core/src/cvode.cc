@@ -213,4 +213,16 @@ CvodeCounters Cvode::counters() const {
   return c;
 }
 
+void Cvode::SetCounters(const CvodeCounters& counts) {
+  Impl& m = *impl_;
+  m.before_restart = CvodeCounters{};
+  const CvodeCounters now = counters();  // CVODE's own since its last (re)initialisation
+  m.before_restart.steps = counts.steps - now.steps;
+  m.before_restart.rhs_evaluations = counts.rhs_evaluations - now.rhs_evaluations;
+  m.before_restart.error_test_failures = counts.error_test_failures - now.error_test_failures;
+  m.before_restart.nonlinear_failures = counts.nonlinear_failures - now.nonlinear_failures;
+  m.before_restart.root_evaluations = counts.root_evaluations - now.root_evaluations;
+  m.reinitialisations = counts.reinitialisations;
+}
+
 }  // namespace panto

@@ -334,6 +334,22 @@ bool Hdf5HasDataset(const std::string& path, const std::string& dataset) {
   }
 }
 
+std::vector<double> Hdf5Reader::Vector(const std::string& dataset) const {
+  return ReadHdf5Vector(path_, dataset);
+}
+
+double Hdf5Reader::Scalar(const std::string& dataset) const {
+  const std::vector<double> v = ReadHdf5Vector(path_, dataset);
+  PANTO_CHECK(v.size() == 1, path_, ": ", dataset, " holds ", v.size(), " values, not one");
+  return v[0];
+}
+
+std::string Hdf5Reader::String(const std::string& dataset) const {
+  return ReadHdf5String(path_, dataset);
+}
+
+bool Hdf5Reader::Has(const std::string& dataset) const { return Hdf5HasDataset(path_, dataset); }
+
 double ReadHdf5AttributeReal(const std::string& path, const std::string& object,
                              const std::string& name) {
   H5::Exception::dontPrint();

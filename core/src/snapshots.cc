@@ -43,25 +43,33 @@ std::string NamesOf(const std::map<std::string, std::vector<double>>& m) {
 
 void WriteSnapshots(const std::string& path, const SnapshotSet& set) {
   Hdf5Writer h5(path);
-  h5.WriteString("/meta/case_yaml", set.case_yaml);
-  h5.WriteString("/meta/case_name", set.case_name);
-  h5.WriteString("/meta/code_version", set.code_version);
+  WriteSnapshots(h5, "", set);
+  h5.Commit();
+}
+
+SnapshotSet ReadSnapshots(const std::string& path) { return ReadSnapshots(Hdf5Reader(path), ""); }
+
+void WriteSnapshots(Hdf5Writer& h5, const std::string& group, const SnapshotSet& set) {
+  const std::string& g = group;
+  h5.WriteString(g + "/meta/case_yaml", set.case_yaml);
+  h5.WriteString(g + "/meta/case_name", set.case_name);
+  h5.WriteString(g + "/meta/code_version", set.code_version);
   std::string names;
   for (const auto& [name, value] : set.parameters) {
-    h5.WriteVector("/meta/parameters/" + name, {value});
+    h5.WriteVector(g + "/meta/parameters/" + name, {value});
     names += name + "\n";
   }
-  h5.WriteString("/meta/parameter_names", names);
-  h5.WriteString("/meta/input_names", NamesOf(set.inputs));
-  h5.WriteString("/meta/output_names", NamesOf(set.outputs));
-  h5.WriteVector("/time", set.time_s);
+  h5.WriteString(g + "/meta/parameter_names", names);
+  h5.WriteString(g + "/meta/input_names", NamesOf(set.inputs));
+  h5.WriteString(g + "/meta/output_names", NamesOf(set.outputs));
+  h5.WriteVector(g + "/time", set.time_s);
   for (const auto& [name, v] : set.inputs) {
     PANTO_ASSERT(v.size() == set.time_s.size(), "snapshot input ", name, " of another length");
-    h5.WriteVector("/inputs/" + name, v);
+    h5.WriteVector(g + "/inputs/" + name, v);
   }
   for (const auto& [name, v] : set.outputs) {
     PANTO_ASSERT(v.size() == set.time_s.size(), "snapshot output ", name, " of another length");
-    h5.WriteVector("/outputs/" + name, v);
+    h5.WriteVector(g + "/outputs/" + name, v);
   }
   if (!set.fields.empty()) {
     const size_t width = set.fields.front().size();
@@ -71,48 +79,50 @@ void WriteSnapshots(const std::string& path, const SnapshotSet& set) {
       PANTO_ASSERT(f.size() == width, "snapshot fields of different sizes");
       all.insert(all.end(), f.begin(), f.end());
     }
-    h5.WriteVector("/fields/time", set.field_time_s);
-    h5.WriteFloatMatrix("/fields/conservative", all, set.fields.size(), width);
-    h5.WriteMatrix("/mesh/nodes", set.mesh_nodes, set.mesh_nodes.size() / 2, 2);
-    h5.WriteIntMatrix("/mesh/cells", set.mesh_cells, set.mesh_cells.size() / 4, 4);
+    h5.WriteVector(g + "/fields/time", set.field_time_s);
+    h5.WriteFloatMatrix(g + "/fields/conservative", all, set.fields.size(), width);
   }
-  h5.Commit();
+  if (!set.mesh_nodes.empty()) {
+    h5.WriteMatrix(g + "/mesh/nodes", set.mesh_nodes, set.mesh_nodes.size() / 2, 2);
+    h5.WriteIntMatrix(g + "/mesh/cells", set.mesh_cells, set.mesh_cells.size() / 4, 4);
+  }
 }
 
-SnapshotSet ReadSnapshots(const std::string& path) {
+SnapshotSet ReadSnapshots(const Hdf5Reader& h5, const std::string& group) {
+  const std::string& g = group;
+  const std::string& path = h5.path();
   SnapshotSet set;
-  set.case_yaml = ReadHdf5String(path, "/meta/case_yaml");
-  set.case_name = ReadHdf5String(path, "/meta/case_name");
-  set.code_version = ReadHdf5String(path, "/meta/code_version");
-  for (const std::string& name : SplitLines(ReadHdf5String(path, "/meta/parameter_names"))) {
-    const auto v = ReadHdf5Vector(path, "/meta/parameters/" + name);
-    PANTO_CHECK(v.size() == 1, path, ": /meta/parameters/", name, " is not one value");
-    set.parameters[name] = v[0];
-  }
-  set.time_s = ReadHdf5Vector(path, "/time");
-  auto read_group = [&](const char* group, const char* list,
+  set.case_yaml = h5.String(g + "/meta/case_yaml");
+  set.case_name = h5.String(g + "/meta/case_name");
+  set.code_version = h5.String(g + "/meta/code_version");
+  for (const std::string& name : SplitLines(h5.String(g + "/meta/parameter_names")))
+    set.parameters[name] = h5.Scalar(g + "/meta/parameters/" + name);
+  set.time_s = h5.Vector(g + "/time");
+  auto read_group = [&](const std::string& sub, const std::string& list,
                         std::map<std::string, std::vector<double>>* to) {
-    for (const std::string& name : SplitLines(ReadHdf5String(path, list))) {
-      auto v = ReadHdf5Vector(path, std::string(group) + name);
-      PANTO_CHECK(v.size() == set.time_s.size(), path, ": ", group, name, " has ", v.size(),
-                  " samples, /time has ", set.time_s.size());
+    for (const std::string& name : SplitLines(h5.String(g + list))) {
+      auto v = h5.Vector(g + sub + name);
+      PANTO_CHECK(v.size() == set.time_s.size(), path, ": ", g, sub, name, " has ", v.size(),
+                  " samples, ", g, "/time has ", set.time_s.size());
       (*to)[name] = std::move(v);
     }
   };
   read_group("/inputs/", "/meta/input_names", &set.inputs);
   read_group("/outputs/", "/meta/output_names", &set.outputs);
-  if (Hdf5HasDataset(path, "/fields/time")) {
-    set.field_time_s = ReadHdf5Vector(path, "/fields/time");
-    const std::vector<double> all = ReadHdf5Vector(path, "/fields/conservative");
+  if (h5.Has(g + "/fields/time")) {
+    set.field_time_s = h5.Vector(g + "/fields/time");
+    const std::vector<double> all = h5.Vector(g + "/fields/conservative");
     const size_t rows = set.field_time_s.size();
-    PANTO_CHECK(rows > 0 && all.size() % rows == 0, path,
-                ": /fields/conservative does not match /fields/time");
+    PANTO_CHECK(rows > 0 && all.size() % rows == 0, path, ": ", g,
+                "/fields/conservative does not match ", g, "/fields/time");
     const size_t width = all.size() / rows;
     for (size_t r = 0; r < rows; ++r)
       set.fields.emplace_back(all.begin() + static_cast<std::ptrdiff_t>(r * width),
                               all.begin() + static_cast<std::ptrdiff_t>((r + 1) * width));
-    set.mesh_nodes = ReadHdf5Vector(path, "/mesh/nodes");
-    for (double c : ReadHdf5Vector(path, "/mesh/cells")) set.mesh_cells.push_back(int(c));
+  }
+  if (h5.Has(g + "/mesh/nodes")) {
+    set.mesh_nodes = h5.Vector(g + "/mesh/nodes");
+    for (double c : h5.Vector(g + "/mesh/cells")) set.mesh_cells.push_back(static_cast<int>(c));
   }
   return set;
 }

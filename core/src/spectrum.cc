@@ -109,4 +109,28 @@ Spectrum WelchPsd(std::span<const double> x, double dt_s, const WelchOptions& op
   return spectrum;
 }
 
+std::vector<double> DominantFrequencies(const Spectrum& s, double f_min, size_t count) {
+  std::vector<std::pair<double, double>> peaks;
+  for (size_t k = 1; k + 1 < s.density.size(); ++k)
+    if (s.frequency_hz[k] >= f_min && s.density[k] > s.density[k - 1] &&
+        s.density[k] >= s.density[k + 1])
+      peaks.emplace_back(s.density[k], s.frequency_hz[k]);
+  std::sort(peaks.rbegin(), peaks.rend());
+  std::vector<double> f;
+  for (size_t i = 0; i < std::min(count, peaks.size()); ++i) f.push_back(peaks[i].second);
+  return f;
+}
+
+double DominantFrequency(std::span<const double> t, std::span<const double> x) {
+  if (x.size() < 16 || t.back() <= t.front()) return 0;
+  const double dt = (t.back() - t.front()) / static_cast<double>(t.size() - 1);
+  WelchOptions w;
+  w.segment_s = 0.67 * (t.back() - t.front());
+  const Spectrum s = WelchPsd(x, dt, w);
+  size_t best = 0;
+  for (size_t k = 1; k < s.density.size(); ++k)
+    if (s.density[k] > s.density[best] || best == 0) best = k;
+  return best > 0 && s.density[best] > 0 ? s.frequency_hz[best] : 0.0;
+}
+
 }  // namespace panto

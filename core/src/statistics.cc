@@ -8,6 +8,26 @@
 
 namespace panto {
 
+double Rms(std::span<const double> values) {
+  if (values.empty()) return 0.0;
+  double s = 0;
+  for (double x : values) s += x * x;
+  return std::sqrt(s / static_cast<double>(values.size()));
+}
+
+double CrossingFrequency(std::span<const double> t, std::span<const double> x) {
+  if (x.size() < 3) return 0;
+  double mean = 0;
+  for (double v : x) mean += v;
+  mean /= static_cast<double>(x.size());
+  std::vector<double> crossings;
+  for (size_t k = 1; k < x.size(); ++k)
+    if (x[k - 1] < mean && x[k] >= mean)
+      crossings.push_back(t[k - 1] + (mean - x[k - 1]) / (x[k] - x[k - 1]) * (t[k] - t[k - 1]));
+  if (crossings.size() < 3) return 0;
+  return static_cast<double>(crossings.size() - 1) / (crossings.back() - crossings.front());
+}
+
 Statistics ComputeStatistics(std::span<const double> values) {
   PANTO_ASSERT(!values.empty());
   Statistics s;

@@ -8,11 +8,11 @@
 
 #include <gtest/gtest.h>
 
+#include "panto/cases/run.h"
+#include "panto/cases/verification.h"
 #include "panto/core/error.h"
 #include "panto/core/io.h"
 #include "panto/core/snapshots.h"
-#include "panto/coupling/run.h"
-#include "panto/coupling/verification.h"
 
 namespace fs = std::filesystem;
 
@@ -50,9 +50,10 @@ TEST(CoupledPassage, SnapshotsHoldOneSamplePerWindowAndRoundTrip) {
   overrides.push_back("coupling.fields_every=5");
   const Case c = LoadCase(CoupledCasePath(), overrides);
   const RunResult r = RunCase(c, dir);
-  ASSERT_TRUE(r.passage.ok()) << r.passage.message;
+  ASSERT_TRUE(r.summary.ok()) << r.summary.outcome.failure;
   const SnapshotSet s = ReadSnapshots(dir + "/snapshots.h5");
-  const long windows = r.summary["coupling"]["windows"].get<long>();
+  ASSERT_TRUE(r.summary.windowed);
+  const long windows = r.summary.windowed->run.coupling.windows;
   EXPECT_EQ(static_cast<long>(s.size()), windows);
   EXPECT_EQ(s.case_yaml, c.text);
   EXPECT_EQ(s.case_name, c.name);
@@ -105,16 +106,16 @@ TEST(CoupledPassage, ResumeAfterAKillGivesTheSameSeries) {
                                    panto + " run " + case_path.filename().string() + " --quiet" +
                                    sets;
   const std::string kill_script = "( " + relative_run + " --out " + killed +
-                                  " > /dev/null 2>&1 & pid=$!; " +
-                                  "while [ ! -f " + killed +
+                                  " > /dev/null 2>&1 & pid=$!; " + "while [ ! -f " + killed +
                                   "/checkpoint.h5 ] && kill -0 $pid 2>/dev/null; do sleep 0.02; " +
                                   "done; kill -9 $pid 2>/dev/null; wait $pid 2>/dev/null; exit 0 )";
   ASSERT_EQ(std::system(kill_script.c_str()), 0);
   ASSERT_TRUE(fs::exists(killed + "/checkpoint.h5")) << "no checkpoint was written";
   ASSERT_FALSE(fs::exists(killed + "/summary.json")) << "the run finished before it was killed";
-  ASSERT_EQ(std::system(("cd / && " + panto + " run --quiet --resume " + killed + " > /dev/null 2>&1")
-                            .c_str()),
-            0);
+  ASSERT_EQ(
+      std::system(
+          ("cd / && " + panto + " run --quiet --resume " + killed + " > /dev/null 2>&1").c_str()),
+      0);
   const SnapshotSet a = ReadSnapshots(whole + "/snapshots.h5");
   const SnapshotSet b = ReadSnapshots(killed + "/snapshots.h5");
   ASSERT_EQ(a.size(), b.size());
@@ -126,8 +127,18 @@ TEST(CoupledPassage, ResumeAfterAKillGivesTheSameSeries) {
   for (size_t k = 0; k < ta.columns.size(); ++k)
     EXPECT_EQ(ta.columns[k], tb.columns[k]) << ta.names[k];
   EXPECT_FALSE(fs::exists(killed + "/checkpoint.h5")) << "a finished run keeps no checkpoint";
-  std::printf("killed after its first checkpoint and resumed: %zu windows, series identical\n",
-              b.size());
+  // The resumed run's counters are the whole run's: every window restarts the integrator and
+  // repeats the flow's steps from its accepted state, so the counts match exactly.
+  const auto ka = nlohmann::json::parse(std::ifstream(whole + "/summary.json"))["coupling"];
+  const auto kb = nlohmann::json::parse(std::ifstream(killed + "/summary.json"))["coupling"];
+  for (const char* counter : {"windows", "iterations", "integrator_steps", "flow_steps",
+                              "flow_residual_evaluations", "flow_steps_not_converged"})
+    EXPECT_EQ(ka[counter], kb[counter]) << counter;
+  EXPECT_FALSE(kb["resumed_from_s"].is_null());
+  std::printf(
+      "killed after its first checkpoint and resumed: %zu windows, series and counters "
+      "identical\n",
+      b.size());
   fs::remove_all(whole);
   fs::remove_all(killed);
 }
@@ -146,10 +157,11 @@ TEST(CoupledPassage, ADivergingRunStopsWithAMessageAndKeepsItsLastCheckpoint) {
       "coupling.warmup_s=0",
       LowSpeedFlowOverrides(0.05, false, ", flow.gas.viscosity_law=sutherland")};
   const RunResult r = RunCase(LoadCase(CoupledCasePath(), overrides), dir);
-  ASSERT_FALSE(r.passage.ok());
-  std::printf("diverging run: %s\n", r.passage.message.c_str());
-  EXPECT_NE(r.passage.message.find("window ["), std::string::npos);
-  EXPECT_NE(r.passage.message.find("inverts"), std::string::npos);
+  ASSERT_FALSE(r.summary.ok());
+  const std::string& message = r.summary.outcome.failure;
+  std::printf("diverging run: %s\n", message.c_str());
+  EXPECT_NE(message.find("window ["), std::string::npos);
+  EXPECT_NE(message.find("inverts"), std::string::npos);
   EXPECT_TRUE(fs::exists(dir + "/checkpoint.h5"));
   const auto summary = nlohmann::json::parse(std::ifstream(dir + "/summary.json"));
   EXPECT_EQ(summary["status"], "failed");
@@ -163,10 +175,11 @@ TEST(CoupledPassage, LooseCouplingPassesOncePerWindow) {
   auto overrides = LowSpeedCoupled(0.1, 1e-4);
   overrides.push_back("coupling.mode=loose");
   const RunResult r = RunCase(LoadCase(CoupledCasePath(), overrides), "");
-  ASSERT_TRUE(r.passage.ok()) << r.passage.message;
-  const auto& k = r.summary["coupling"];
-  EXPECT_EQ(k["mode"], "loose");
-  EXPECT_EQ(k["iterations"].get<long>(), k["windows"].get<long>());
+  ASSERT_TRUE(r.summary.ok()) << r.summary.outcome.failure;
+  ASSERT_TRUE(r.summary.windowed);
+  EXPECT_EQ(r.summary.windowed->options.mode, CouplingMode::kLoose);
+  const CouplingCounters& k = r.summary.windowed->run.coupling;
+  EXPECT_EQ(k.iterations, k.windows);
 }
 
 TEST(CoupledPassage, BadInputIsRefusedNamingTheKey) {

@@ -6,9 +6,9 @@
 
 #include <gtest/gtest.h>
 
+#include "panto/cases/verification.h"
 #include "panto/coupling/acceleration.h"
 #include "panto/coupling/coupling_driver.h"
-#include "panto/coupling/verification.h"
 
 namespace panto {
 namespace {

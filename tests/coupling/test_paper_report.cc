@@ -9,9 +9,9 @@
 #include <nlohmann/json.hpp>
 #include <sstream>
 
+#include "panto/cases/paper_report.h"
 #include "panto/core/case_file.h"
 #include "panto/core/error.h"
-#include "panto/coupling/paper_report.h"
 
 namespace fs = std::filesystem;
 
@@ -206,8 +206,14 @@ TEST(PaperReport, SpectraPeaksAndPhaseRangesComeFromTheRunsFiles) {
     for (int i = 0; i <= 800; ++i) {
       const double f = 0.5 * i;
       psd << f << "," << (f == 10.5 ? 50.0 : 1.0) << ","
-          << (f == 0.5 ? 9.0 : f == 2.0 ? 5.0 : 1.0) << ","
-          << (f == 12.0 ? 7.0 : f == 300.0 ? 70.0 : 1.0) << ",1\n";
+          << (f == 0.5   ? 9.0
+              : f == 2.0 ? 5.0
+                         : 1.0)
+          << ","
+          << (f == 12.0    ? 7.0
+              : f == 300.0 ? 70.0
+                           : 1.0)
+          << ",1\n";
     }
     std::ofstream phase(with + "/phase.csv");
     phase << "time_s,position_m,strip_displacement_m,strip_velocity_mps\n"

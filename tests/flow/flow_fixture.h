@@ -7,7 +7,7 @@
 #include <string>
 #include <vector>
 
-#include "panto/coupling/model_checks.h"
+#include "panto/cases/model_checks.h"
 #include "panto/flow/flow_solver.h"
 #include "panto/flow/gmsh_mesh.h"
 

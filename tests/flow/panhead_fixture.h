@@ -6,6 +6,7 @@
 #include <filesystem>
 #include <string>
 
+#include "panto/cases/flow_run.h"
 #include "panto/flow/flow_case.h"
 
 namespace panto::flow::testing {
@@ -57,11 +58,15 @@ inline double PlungeDamping(double body_size, double dt, double* mean_power) {
   const std::string dir = (std::filesystem::temp_directory_path() / "panto_plunge_test").string();
   std::filesystem::remove_all(dir);
   const FlowRunResult r = RunFlowCase(c, dir, false);
-  EXPECT_TRUE(r.ok);
-  const auto& p = r.summary["panhead"]["plunge"];
-  *mean_power = p["mean_power_w"].get<double>();
+  EXPECT_TRUE(r.ok()) << r.summary.outcome.failure;
   std::filesystem::remove_all(dir);
-  return p["aero_damping_n_s_per_m"].get<double>();
+  const auto& p = r.summary.plunge;
+  if (!p || !p->aero_damping_n_s_per_m) {
+    ADD_FAILURE() << "no plunge damping in the summary";
+    return 0;
+  }
+  *mean_power = *p->mean_power_w;
+  return *p->aero_damping_n_s_per_m;
 }
 
 }  // namespace panto::flow::testing

@@ -28,9 +28,11 @@ TEST(FlowBenchmark, SchaeferTurekCylinder2D2) {
                                   {"flow.output.fields_every_s=0"});
   const auto dir = std::filesystem::temp_directory_path() / "panto_cylinder_2d2";
   const FlowRunResult r = RunFlowCase(c, dir.string(), false);
-  ASSERT_TRUE(r.ok) << r.summary.dump();
-  const auto& f = r.summary["forces"]["cylinder"];
-  const double cd = f["cd"]["max"], cl = f["cl"]["max"], st = f["strouhal"];
+  ASSERT_TRUE(r.ok()) << r.summary.outcome.failure;
+  ASSERT_EQ(r.summary.groups.size(), 1u);
+  const FlowGroupSummary& f = r.summary.groups[0];
+  ASSERT_EQ(f.group, "cylinder");
+  const double cd = f.cd.stats.max, cl = f.cl.stats.max, st = f.strouhal;
   auto check = [](const char* name, double value, const Interval& i) {
     std::printf("%-8s %.4f  benchmark [%.3f, %.3f], widened [%.4f, %.4f]: %s\n", name, value, i.lo,
                 i.hi, i.wide_lo(), i.wide_hi(),
@@ -38,9 +40,8 @@ TEST(FlowBenchmark, SchaeferTurekCylinder2D2) {
     EXPECT_GE(value, i.wide_lo()) << name;
     EXPECT_LE(value, i.wide_hi()) << name;
   };
-  std::printf("cylinder 2D-2: %d cells, %d steps, %.1f s wall\n",
-              r.summary["mesh"]["cells"].get<int>(), r.summary["steps"].get<int>(),
-              r.summary["wall_time_s"].get<double>());
+  std::printf("cylinder 2D-2: %d cells, %zu steps, %.1f s wall\n", r.summary.cells, r.summary.steps,
+              r.summary.wall_time_s);
   check("cd_max", cd, kCdMax);
   check("cl_max", cl, kClMax);
   check("St", st, kStrouhal);
@@ -94,16 +95,15 @@ PanheadMeans RunPanhead(const std::vector<std::string>& extra, double end_s = 0.
       LoadFlowCase(PANTO_SOURCE_DIR "/data/cases/flow_panhead_open_360.yaml", overrides);
   const auto dir = std::filesystem::temp_directory_path() / "panto_panhead_open";
   const FlowRunResult r = RunFlowCase(c, dir.string(), false);
-  EXPECT_TRUE(r.ok);
-  const auto& p = r.summary["panhead"];
-  const double u = r.summary["reference"]["velocity_mps"],
-               rho = r.summary["reference"]["density_kg_m3"];
+  EXPECT_TRUE(r.ok()) << r.summary.outcome.failure;
+  const double u = r.summary.reference_velocity_mps, rho = r.summary.reference_density_kg_m3;
   const double q = 0.5 * rho * u * u;
   std::filesystem::remove_all(dir);
-  return {p["drag_panhead_n"]["mean"].get<double>() / q,
-          p["lift_panhead_n"]["mean"].get<double>() / q,
-          p["drag_panhead_n"]["mean_std_error"].get<double>() / q,
-          p["lift_panhead_n"]["mean_std_error"].get<double>() / q};
+  EXPECT_EQ(r.summary.parts.size(), 3u);
+  if (r.summary.parts.size() != 3) return {};
+  const PanheadPartSummary& p = r.summary.parts[2];  // strip_support, bracket, panhead
+  return {p.drag_n.stats.mean / q, p.lift_n.stats.mean / q, p.drag_n.mean_std_error / q,
+          p.lift_n.mean_std_error / q};
 }
 
 // The first and last of three runs against the middle one (360 km/h): drag/q within 5 % and

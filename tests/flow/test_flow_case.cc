@@ -10,6 +10,7 @@
 #include <nlohmann/json.hpp>
 
 #include "flow_fixture.h"
+#include "panto/cases/flow_run.h"
 #include "panto/core/io.h"
 #include "panto/flow/flow_case.h"
 #include "panto/flow/flow_output.h"
@@ -62,8 +63,8 @@ TEST(FlowCase, ChannelCaseWritesItsRunDirectory) {
   const FlowCase c = LoadFlowCase((dir / "channel.yaml").string(), {});
   EXPECT_EQ(c.name, "channel");
   const FlowRunResult r = RunFlowCase(c, (dir / "out").string(), false);
-  ASSERT_TRUE(r.ok) << r.summary.dump();
-  EXPECT_EQ(r.summary["steps"].get<int>(), 5);
+  ASSERT_TRUE(r.ok()) << r.summary.outcome.failure;
+  EXPECT_EQ(r.summary.steps, 5u);
   const Table forces = ReadCsv((dir / "out" / "forces.csv").string());
   EXPECT_EQ(forces.rows(), 6u);  // t = 0 and five steps
   EXPECT_GE(forces.Find("top_cd"), 0);

@@ -7,7 +7,7 @@
 #include <numbers>
 
 #include "flow_fixture.h"
-#include "panto/coupling/model_checks.h"
+#include "panto/cases/model_checks.h"
 
 namespace panto::flow {
 namespace {

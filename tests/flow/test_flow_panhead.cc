@@ -29,6 +29,14 @@ AeroWindow Window(double t0, double t1, double z0, double z1, const InflowState&
   return w;
 }
 
+// The forces after a window that must not fail.
+AeroForces Advanced(CfdAeroLoads& model, const AeroWindow& w) {
+  AeroForces f;
+  const ModelStatus status = model.Advance(w, &f);
+  EXPECT_TRUE(status.ok) << status.message;
+  return f;
+}
+
 TEST(CfdAeroLoads, AWindowRepeatedFromTheAcceptedStateGivesTheSameForces) {
   FlowCaseOptions o = CoarsePanheadCase(100.0, 1.8e-5);
   o.run.dt_s = 1e-4;
@@ -38,13 +46,13 @@ TEST(CfdAeroLoads, AWindowRepeatedFromTheAcceptedStateGivesTheSameForces) {
   // Two models through the same first window; one then tries other motion before the kept one.
   CfdAeroLoads a(o, 0.0, in), b(o, 0.0, in), c(o, 0.0, in);
   for (CfdAeroLoads* m : {&a, &b, &c}) {
-    m->Advance(Window(0.0, 2e-3, 0.0, 0.0, in));
+    Advanced(*m, Window(0.0, 2e-3, 0.0, 0.0, in));
     m->Accept();
   }
-  const AeroForces cold = a.Advance(kept);
-  const AeroForces moved = b.Advance(other);
-  const AeroForces warm = b.Advance(kept);  // starts each step from the last attempt's
-  const AeroForces same = c.Advance(kept);
+  const AeroForces cold = Advanced(a, kept);
+  const AeroForces moved = Advanced(b, other);
+  const AeroForces warm = Advanced(b, kept);  // starts each step from the last attempt's
+  const AeroForces same = Advanced(c, kept);
   // A first attempt from the accepted state is repeatable bit for bit.
   EXPECT_EQ(cold[AeroBody::kStripSupport], same[AeroBody::kStripSupport]);
   EXPECT_EQ(cold[AeroBody::kBracket], same[AeroBody::kBracket]);
@@ -56,9 +64,9 @@ TEST(CfdAeroLoads, AWindowRepeatedFromTheAcceptedStateGivesTheSameForces) {
   deep.flow.time.max_inner = 30;
   deep.flow.time.inner_tolerance = 1e-10;
   CfdAeroLoads d(deep, 0.0, in);
-  d.Advance(Window(0.0, 2e-3, 0.0, 0.0, in));
+  Advanced(d, Window(0.0, 2e-3, 0.0, 0.0, in));
   d.Accept();
-  const AeroForces exact = d.Advance(kept);
+  const AeroForces exact = Advanced(d, kept);
   for (AeroBody body : {AeroBody::kStripSupport, AeroBody::kBracket}) {
     const double cold_error = std::abs(cold[body] - exact[body]);
     const double warm_error = std::abs(warm[body] - exact[body]);
@@ -71,9 +79,10 @@ TEST(CfdAeroLoads, AWindowRepeatedFromTheAcceptedStateGivesTheSameForces) {
   EXPECT_EQ(cold[AeroBody::kArms], 0.0);  // the section has no arms
   EXPECT_EQ(b.steps(), 20 + 2 * 20);
   // A window that does not start where the accepted flow is.
-  EXPECT_THROW(a.Advance(Window(3e-3, 5e-3, 0.0, 0.0, in)), Error);
+  AeroForces f;
+  EXPECT_THROW(a.Advance(Window(3e-3, 5e-3, 0.0, 0.0, in), &f), Error);
   a.Accept();
-  EXPECT_NO_THROW(a.Advance(Window(4e-3, 5e-3, 0.002, 0.002, in)));
+  EXPECT_TRUE(a.Advance(Window(4e-3, 5e-3, 0.002, 0.002, in), &f).ok);
 }
 
 TEST(FlowPanheadMesh, AUsersMshWithTheSameGroupsIsAPanhead) {

@@ -9,7 +9,8 @@
 #include <filesystem>
 #include <fstream>
 
-#include "panto/coupling/run.h"
+#include "panto/cases/run.h"
+#include "panto/cases/summary_json.h"
 #include "panto/flow/flow_case.h"
 
 namespace fs = std::filesystem;
@@ -39,16 +40,17 @@ TEST_P(Regression, KeyNumbersMatchTheAnswerFile) {
   ASSERT_TRUE(in) << "no answer file for " << name;
   const nlohmann::json answers = nlohmann::json::parse(in);
   const RunResult r = RunCase(LoadCase(kSource + "/data/cases/" + name + ".yaml", {}), "");
-  ASSERT_TRUE(r.passage.ok()) << r.passage.message;
+  ASSERT_TRUE(r.summary.ok()) << r.summary.outcome.failure;
+  const nlohmann::json summary = ToJson(r.summary);  // what summary.json says
   for (const auto& [key, a] : answers["values"].items()) {
-    const double got = At(r.summary, key).get<double>();
+    const double got = At(summary, key).get<double>();
     const double want = a.at("value").get<double>();
     const double tol = a.contains("abs_tol") ? a["abs_tol"].get<double>()
                                              : a.at("rel_tol").get<double>() * std::fabs(want);
     EXPECT_NEAR(got, want, tol) << name << ": " << key;
   }
   for (const auto& [key, want] : answers["exact"].items())
-    EXPECT_EQ(At(r.summary, key), want) << name << ": " << key;
+    EXPECT_EQ(At(summary, key), want) << name << ": " << key;
 }
 
 std::vector<std::string> CasesWithAnswers() {
@@ -68,7 +70,7 @@ INSTANTIATE_TEST_SUITE_P(Cases, Regression, ::testing::ValuesIn(CasesWithAnswers
 TEST(Regression, EveryExampleCaseHasAnAnswerFile) {
   for (const auto& e : fs::directory_iterator(kSource + "/data/cases")) {
     if (flow::IsFlowCaseFile(e.path().string())) continue;
-    if (LoadCase(e.path().string(), {}).options.run.aero_model == AeroModelKind::kCfd) continue;
+    if (LoadCase(e.path().string(), {}).options.windowed()) continue;
     EXPECT_TRUE(
         fs::exists(kSource + "/tests/regression/answers/" + e.path().stem().string() + ".json"))
         << e.path();

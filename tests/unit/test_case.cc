@@ -4,9 +4,9 @@
 #include <filesystem>
 #include <fstream>
 
+#include "panto/cases/case.h"
 #include "panto/core/case_file.h"
 #include "panto/core/error.h"
-#include "panto/coupling/case.h"
 #include "panto/flow/flow_case.h"
 
 namespace fs = std::filesystem;
@@ -37,7 +37,7 @@ std::string LoadError(const std::string& path, const std::vector<std::string>& o
 TEST(Case, BuiltInDefaultLoads) {
   const Case c = LoadCase("", {});
   EXPECT_EQ(c.name, kDefaultCase);
-  EXPECT_EQ(c.options.run.aero_model, AeroModelKind::kQuasiSteady);
+  EXPECT_EQ(c.options.run.aero_model, "quasi_steady");
   EXPECT_EQ(c.options.pantograph.masses_kg.size(), 3u);
 }
 

@@ -16,8 +16,6 @@ struct PassageFixture {
   PantographOptions pantograph;
   CatenaryOptions catenary;
   bool with_catenary = true;
-  AeroOptions aero;
-  AeroModelKind aero_kind = AeroModelKind::kNone;
   AirOptions air;
   std::unique_ptr<BaseExcitation> base = std::make_unique<FixedBase>();
   PassageOptions options;
@@ -37,12 +35,10 @@ struct PassageFixture {
   PassageSummary Run(PassageSeries* series) const {
     const LumpedPantograph p(pantograph);
     const Catenary c(catenary);
-    const auto a =
-        MakeAeroLoadModel(aero_kind, aero, 0.0, options.duration_s, options.start_position_m,
-                          options.start_position_m + options.speed_mps * options.duration_s);
+    const NoAeroLoads a;
     const OpenAirFlow inflow(air, options.speed_mps);
-    return SimulatePassage({&p, with_catenary ? &c : nullptr, a.get(), base.get(), &inflow},
-                           options, series);
+    return SimulatePassage({&p, with_catenary ? &c : nullptr, &a, base.get(), &inflow}, options,
+                           series);
   }
 };
 

@@ -6,9 +6,9 @@
 #include <cstdio>
 #include <numbers>
 
+#include "panto/cases/model_checks.h"
 #include "panto/catenary/catenary.h"
 #include "panto/core/error.h"
-#include "panto/coupling/model_checks.h"
 #include "panto/coupling/passage.h"
 #include "panto/multibody/articulated_pantograph.h"
 #include "panto/multibody/lumped_pantograph.h"

@@ -6,7 +6,7 @@
 #include <cmath>
 #include <cstdio>
 
-#include "panto/coupling/model_checks.h"
+#include "panto/cases/model_checks.h"
 #include "passage_fixture.h"
 
 namespace panto {

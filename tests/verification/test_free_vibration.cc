@@ -5,8 +5,8 @@
 #include <cmath>
 #include <cstdio>
 
+#include "panto/cases/model_checks.h"
 #include "panto/core/spectrum.h"
-#include "panto/coupling/model_checks.h"
 #include "passage_fixture.h"
 
 namespace panto {

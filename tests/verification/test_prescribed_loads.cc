@@ -6,10 +6,11 @@
 #include <filesystem>
 #include <numbers>
 
+#include "panto/aero/aero_load_model.h"
+#include "panto/cases/run.h"
 #include "panto/core/error.h"
 #include "panto/core/io.h"
 #include "panto/core/statistics.h"
-#include "panto/coupling/run.h"
 
 namespace fs = std::filesystem;
 
@@ -27,12 +28,12 @@ RunResult RunIn(const std::string& case_file, const std::vector<std::string>& ov
 TEST(PrescribedLoads, QuasiSteadyLoadsFedBackReproduceTheContactForce) {
   const std::string dir = (fs::temp_directory_path() / "panto_qs").string();
   const RunResult qs = RunIn("open_air_360_quasi_steady.yaml", {"output.figures=false"}, dir);
-  ASSERT_TRUE(qs.passage.ok());
+  ASSERT_TRUE(qs.summary.ok());
   const RunResult known = RunIn("open_air_360_quasi_steady.yaml",
                                 {"run.aero_model=prescribed", "output.figures=false",
                                  "aero.prescribed_file=" + dir + "/timeseries.csv"},
                                 (fs::temp_directory_path() / "panto_known").string());
-  ASSERT_TRUE(known.passage.ok());
+  ASSERT_TRUE(known.summary.ok());
   double worst = 0.0;
   for (size_t i = 0; i < qs.series.size(); ++i)
     worst =
@@ -69,7 +70,7 @@ TEST(PrescribedLoads, VaryingLoadsByPositionAndByTimeAgree) {
   const RunResult by_t =
       RunIn("open_air_360_no_wind.yaml", with((dir / "by_x/timeseries.csv").string()),
             (dir / "by_t").string());
-  ASSERT_TRUE(by_x.passage.ok() && by_t.passage.ok());
+  ASSERT_TRUE(by_x.summary.ok() && by_t.summary.ok());
   // The fed-back loads are the first run's loads sampled at 1 kHz and re-interpolated: the
   // difference is the linear interpolation error of a 3 Hz, 10 N sine at 1 ms, ~1e-3 N.
   double worst = 0.0;
@@ -79,7 +80,7 @@ TEST(PrescribedLoads, VaryingLoadsByPositionAndByTimeAgree) {
   std::printf("prescribed by position vs by time: largest contact-force difference %.3e N\n",
               worst);
   EXPECT_LT(worst, 0.01);
-  EXPECT_GT(by_x.summary["signals"]["lift_strip_support"]["std"].get<double>(), 7.0);
+  EXPECT_GT(by_x.summary.Signal("lift_strip_support")->stats.std, 7.0);
 }
 
 TEST(PrescribedLoads, SteadyLiftRaisesTheMeanContactForceByItself) {
@@ -87,9 +88,9 @@ TEST(PrescribedLoads, SteadyLiftRaisesTheMeanContactForceByItself) {
   // contact force (less the roof spring's share, ~1e-4 N).
   const RunResult none = RunIn("open_air_360_no_wind.yaml", {"output.figures=false"}, "");
   const RunResult qs = RunIn("open_air_360_quasi_steady.yaml", {"output.figures=false"}, "");
-  const double rise = qs.summary["signals"]["contact_force"]["mean"].get<double>() -
-                      none.summary["signals"]["contact_force"]["mean"].get<double>();
-  const double lift = qs.summary["signals"]["lift_panhead"]["mean"].get<double>();
+  const double rise = qs.summary.Signal("contact_force")->stats.mean -
+                      none.summary.Signal("contact_force")->stats.mean;
+  const double lift = qs.summary.Signal("lift_panhead")->stats.mean;
   std::printf("mean contact force rise %.4f N for a panhead lift of %.4f N\n", rise, lift);
   EXPECT_NEAR(rise, lift, 0.01);
   EXPECT_NEAR(lift, 21.14, 0.01);  // the paper's Table 1 difference the case is set up for

@@ -6,7 +6,7 @@
 #include <cstdio>
 #include <numbers>
 
-#include "panto/coupling/model_checks.h"
+#include "panto/cases/model_checks.h"
 #include "panto/tunnel/quasi1d.h"
 
 namespace panto {

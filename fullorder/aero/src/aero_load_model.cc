@@ -8,37 +8,23 @@
 
 namespace panto {
 
-const EnumNames<AeroBody>& AeroBodyNames() {
-  static const EnumNames<AeroBody> names = {{AeroBody::kStripSupport, "strip_support"},
-                                            {AeroBody::kBracket, "bracket"},
-                                            {AeroBody::kArms, "arms"}};
-  return names;
-}
-
-const EnumNames<AeroModelKind>& AeroModelNames() {
-  static const EnumNames<AeroModelKind> names = {{AeroModelKind::kNone, "none"},
-                                                 {AeroModelKind::kPrescribed, "prescribed"},
-                                                 {AeroModelKind::kQuasiSteady, "quasi_steady"},
-                                                 {AeroModelKind::kCfd, "cfd"}};
-  return names;
-}
-
-void BindKeys(KeySchema& schema, AeroOptions* o) {
-  schema.Section("aero",
-                 "Parameters of the aerodynamic load models (run.aero_model chooses the model).");
-  schema.Path("aero.prescribed_file", &o->prescribed_file,
-              "prescribed: CSV of lift per body (time_s or position_m, lift_strip_support_n, "
-              "lift_bracket_n, optional lift_arms_n)");
+void QuasiSteadyOptions::BindKeys(KeySchema& schema) {
   for (int b = 0; b < kNumAeroBodies; ++b) {
     const std::string body = ToString(static_cast<AeroBody>(b));
-    schema.Real("aero." + body + ".cl", &o->cl[b], "", Range::Any(),
+    schema.Real("aero." + body + ".cl", &cl[b], "", Range::Any(),
                 "quasi_steady: lift coefficient of the " + body + " (positive = upwards)");
-    schema.Real("aero." + body + ".area_m2", &o->area_m2[b], "m^2", Range::NonNegative(),
+    schema.Real("aero." + body + ".area_m2", &area_m2[b], "m^2", Range::NonNegative(),
                 "quasi_steady: reference area of the " + body);
   }
 }
 
-QuasiSteadyAeroLoads::QuasiSteadyAeroLoads(const AeroOptions& options) {
+void PrescribedOptions::BindKeys(KeySchema& schema) {
+  schema.Path("aero.prescribed_file", &file,
+              "prescribed: CSV of lift per body (time_s or position_m, lift_strip_support_n, "
+              "lift_bracket_n, optional lift_arms_n)");
+}
+
+QuasiSteadyAeroLoads::QuasiSteadyAeroLoads(const QuasiSteadyOptions& options) {
   for (int b = 0; b < kNumAeroBodies; ++b) cl_area_m2_[b] = options.cl[b] * options.area_m2[b];
 }
 
@@ -83,22 +69,33 @@ AeroForces PrescribedAeroLoads::Evaluate(double t_s, double x_m, const AeroKinem
   return forces;
 }
 
-std::unique_ptr<AeroLoadModel> MakeAeroLoadModel(AeroModelKind kind, const AeroOptions& options,
-                                                 double t_begin_s, double t_end_s, double x_begin_m,
-                                                 double x_end_m) {
-  switch (kind) {
-    case AeroModelKind::kNone:
-      return std::make_unique<NoAeroLoads>();
-    case AeroModelKind::kQuasiSteady:
-      return std::make_unique<QuasiSteadyAeroLoads>(options);
-    case AeroModelKind::kPrescribed:
-      return std::make_unique<PrescribedAeroLoads>(options.prescribed_file, t_begin_s, t_end_s,
-                                                   x_begin_m, x_end_m);
-    case AeroModelKind::kCfd:
-      break;  // windowed: the coupling driver runs it (coupling/coupled_run.h)
-  }
-  PANTO_ASSERT(false, "no instantaneous load model for ", NameOf(AeroModelNames(), kind));
-  return nullptr;
+void RegisterInstantaneousLoadModels(LoadModelRegistry& registry) {
+  LoadModelEntry none;
+  none.name = "none";
+  none.doc = "no wind loads";
+  none.make = [](const LoadModelOptions&, const LoadModelContext&) {
+    return std::make_unique<NoAeroLoads>();
+  };
+  registry.Add(std::move(none));
+
+  LoadModelEntry prescribed;
+  prescribed.name = "prescribed";
+  prescribed.doc = "wind loads as known loads, from aero.prescribed_file (one-way coupling)";
+  prescribed.new_options = [] { return std::make_unique<PrescribedOptions>(); };
+  prescribed.make = [](const LoadModelOptions& o, const LoadModelContext& c) {
+    return std::make_unique<PrescribedAeroLoads>(static_cast<const PrescribedOptions&>(o).file,
+                                                 c.t_begin_s, c.t_end_s, c.x_begin_m, c.x_end_m);
+  };
+  registry.Add(std::move(prescribed));
+
+  LoadModelEntry quasi;
+  quasi.name = "quasi_steady";
+  quasi.doc = "lift coefficients times the inflow's dynamic pressure (aero.<body>.cl, .area_m2)";
+  quasi.new_options = [] { return std::make_unique<QuasiSteadyOptions>(); };
+  quasi.make = [](const LoadModelOptions& o, const LoadModelContext&) {
+    return std::make_unique<QuasiSteadyAeroLoads>(static_cast<const QuasiSteadyOptions&>(o));
+  };
+  registry.Add(std::move(quasi));
 }
 
 }  // namespace panto

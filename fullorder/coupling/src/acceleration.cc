@@ -1,6 +1,8 @@
 #include "panto/coupling/acceleration.h"
 
 #include "panto/core/error.h"
+#include "panto/core/io.h"
+#include "state_io.h"
 
 namespace panto {
 
@@ -124,6 +126,40 @@ Eigen::VectorXd InterfaceAccelerator::NextIqnIls(const Eigen::VectorXd& x, const
   Eigen::VectorXd next = h;
   for (Eigen::Index i = 0; i < m; ++i) next += c(i) * *kept_w[i];
   return next;
+}
+
+void InterfaceAccelerator::Save(Hdf5Writer& h5, const std::string& g) const {
+  using namespace state_io;
+  WriteColumns(h5, g + "/window_v", s_.window_v);
+  WriteColumns(h5, g + "/window_w", s_.window_w);
+  h5.WriteScalar(g + "/old_windows", static_cast<double>(s_.old_v.size()));
+  for (size_t i = 0; i < s_.old_v.size(); ++i) {
+    WriteColumns(h5, g + "/old_v/" + std::to_string(i), s_.old_v[i]);
+    WriteColumns(h5, g + "/old_w/" + std::to_string(i), s_.old_w[i]);
+  }
+  h5.WriteVector(g + "/last_r", ToVector(s_.last_r));
+  h5.WriteVector(g + "/last_h", ToVector(s_.last_h));
+  h5.WriteScalar(g + "/has_last", s_.has_last ? 1 : 0);
+  h5.WriteScalar(g + "/omega", s_.omega);
+  h5.WriteScalar(g + "/iteration", s_.iteration);
+}
+
+void InterfaceAccelerator::Restore(const Hdf5Reader& h5, const std::string& g) {
+  using namespace state_io;
+  State s;
+  s.window_v = ReadColumns(h5, g + "/window_v");
+  s.window_w = ReadColumns(h5, g + "/window_w");
+  const int old = static_cast<int>(h5.Scalar(g + "/old_windows"));
+  for (int i = 0; i < old; ++i) {
+    s.old_v.push_back(ReadColumns(h5, g + "/old_v/" + std::to_string(i)));
+    s.old_w.push_back(ReadColumns(h5, g + "/old_w/" + std::to_string(i)));
+  }
+  s.last_r = ToEigen(h5.Vector(g + "/last_r"));
+  s.last_h = ToEigen(h5.Vector(g + "/last_h"));
+  s.has_last = h5.Scalar(g + "/has_last") != 0;
+  s.omega = h5.Scalar(g + "/omega");
+  s.iteration = static_cast<int>(h5.Scalar(g + "/iteration"));
+  s_ = std::move(s);
 }
 
 }  // namespace panto

@@ -6,6 +6,7 @@
 #include <limits>
 
 #include "panto/core/error.h"
+#include "panto/core/io.h"
 #include "panto/core/progress.h"
 
 namespace panto {
@@ -143,14 +144,8 @@ struct PassageIntegrator::Impl {
   }
 
   void Truncate(size_t n) {
-    PassageSeries& s = series;
-    for (auto* v :
-         {&s.time_s, &s.position_m, &s.contact_force_n, &s.in_contact, &s.strip_displacement_m,
-          &s.strip_velocity_mps, &s.strip_acceleration_mps2, &s.lift_panhead_n, &s.u_rel_mps,
-          &s.p_pa, &s.rho_kgm3, &s.roof_displacement_m, &s.roof_velocity_mps})
-      v->resize(n);
-    for (auto& v : s.lift_n) v.resize(n);
-    s.state.resize(n * static_cast<size_t>(s.state_size));
+    for (const auto& column : series.Columns()) column.values->resize(n);
+    series.state.resize(n * static_cast<size_t>(series.state_size));
   }
 
   // Where the forcing has a kink or a jump next: the catenary's |sin| kinks, the inflow's jumps.
@@ -333,8 +328,95 @@ void PassageIntegrator::Restore(const Checkpoint& c) {
   m.cvode.Restart(c.t_s, c.y.data());
 }
 
-void PassageIntegrator::SetEvents(std::vector<ContactEvent> events) {
+void PassageIntegrator::Save(const Checkpoint& c, Hdf5Writer& h5, const std::string& g) const {
+  h5.WriteScalar(g + "/t_s", c.t_s);
+  h5.WriteVector(g + "/y", c.y);
+  h5.WriteScalar(g + "/in_contact", c.in_contact ? 1 : 0);
+  h5.WriteScalar(g + "/damped", c.damped ? 1 : 0);
+  h5.WriteScalar(g + "/t_kink_s", c.t_kink_s);
+  h5.WriteScalar(g + "/samples", static_cast<double>(c.samples));
+  h5.WriteScalar(g + "/events", static_cast<double>(c.events));
+  h5.WriteScalar(g + "/contact_losses", static_cast<double>(c.contact_losses));
+  h5.WriteScalar(g + "/contact_regains", static_cast<double>(c.contact_regains));
+  h5.WriteScalar(g + "/damping_switches", static_cast<double>(c.damping_switches));
+  h5.WriteScalar(g + "/kink_restarts", static_cast<double>(c.kink_restarts));
+  std::vector<double> kind, t, r;
+  for (size_t i = 0; i < c.events && i < impl_->summary.events.size(); ++i) {
+    const ContactEvent& e = impl_->summary.events[i];
+    kind.push_back(static_cast<double>(e.kind));
+    t.push_back(e.t_s);
+    r.push_back(e.r_m);
+  }
+  h5.WriteVector(g + "/event_kind", kind);
+  h5.WriteVector(g + "/event_t_s", t);
+  h5.WriteVector(g + "/event_r_m", r);
+  const CvodeCounters k = impl_->cvode.counters();
+  h5.WriteScalar(g + "/cvode/steps", static_cast<double>(k.steps));
+  h5.WriteScalar(g + "/cvode/rhs_evaluations", static_cast<double>(k.rhs_evaluations));
+  h5.WriteScalar(g + "/cvode/error_test_failures", static_cast<double>(k.error_test_failures));
+  h5.WriteScalar(g + "/cvode/nonlinear_failures", static_cast<double>(k.nonlinear_failures));
+  h5.WriteScalar(g + "/cvode/root_evaluations", static_cast<double>(k.root_evaluations));
+  h5.WriteScalar(g + "/cvode/reinitialisations", static_cast<double>(k.reinitialisations));
+}
+
+void PassageIntegrator::Restore(const Hdf5Reader& h5, const std::string& g, Checkpoint* c) {
+  c->t_s = h5.Scalar(g + "/t_s");
+  c->y = h5.Vector(g + "/y");
+  c->in_contact = h5.Scalar(g + "/in_contact") != 0;
+  c->damped = h5.Scalar(g + "/damped") != 0;
+  c->t_kink_s = h5.Scalar(g + "/t_kink_s");
+  c->samples = static_cast<size_t>(h5.Scalar(g + "/samples"));
+  c->events = static_cast<size_t>(h5.Scalar(g + "/events"));
+  c->contact_losses = static_cast<long>(h5.Scalar(g + "/contact_losses"));
+  c->contact_regains = static_cast<long>(h5.Scalar(g + "/contact_regains"));
+  c->damping_switches = static_cast<long>(h5.Scalar(g + "/damping_switches"));
+  c->kink_restarts = static_cast<long>(h5.Scalar(g + "/kink_restarts"));
+  const std::vector<double> kind = h5.Vector(g + "/event_kind"), t = h5.Vector(g + "/event_t_s"),
+                            r = h5.Vector(g + "/event_r_m");
+  PANTO_CHECK(kind.size() == c->events && t.size() == c->events && r.size() == c->events, h5.path(),
+              ": ", g, " lists ", kind.size(), " events, not ", c->events);
+  std::vector<ContactEvent> events;
+  for (size_t i = 0; i < kind.size(); ++i)
+    events.push_back({static_cast<ContactEvent::Kind>(static_cast<int>(kind[i])), t[i], r[i]});
+  Restore(*c);
   impl_->summary.events = std::move(events);
+  CvodeCounters k;
+  k.steps = static_cast<long>(h5.Scalar(g + "/cvode/steps"));
+  k.rhs_evaluations = static_cast<long>(h5.Scalar(g + "/cvode/rhs_evaluations"));
+  k.error_test_failures = static_cast<long>(h5.Scalar(g + "/cvode/error_test_failures"));
+  k.nonlinear_failures = static_cast<long>(h5.Scalar(g + "/cvode/nonlinear_failures"));
+  k.root_evaluations = static_cast<long>(h5.Scalar(g + "/cvode/root_evaluations"));
+  k.reinitialisations = static_cast<long>(h5.Scalar(g + "/cvode/reinitialisations"));
+  impl_->cvode.SetCounters(k);
+}
+
+std::vector<PassageSeries::Column> PassageSeries::Columns() {
+  constexpr int kStrip = static_cast<int>(AeroBody::kStripSupport);
+  constexpr int kBracket = static_cast<int>(AeroBody::kBracket);
+  constexpr int kArms = static_cast<int>(AeroBody::kArms);
+  return {{"time_s", &time_s},
+          {"position_m", &position_m},
+          {"contact_force_n", &contact_force_n},
+          {"in_contact", &in_contact},
+          {"strip_displacement_m", &strip_displacement_m},
+          {"strip_velocity_mps", &strip_velocity_mps},
+          {"strip_acceleration_mps2", &strip_acceleration_mps2},
+          {"lift_strip_support_n", &lift_n[kStrip]},
+          {"lift_bracket_n", &lift_n[kBracket]},
+          {"lift_arms_n", &lift_n[kArms]},
+          {"lift_panhead_n", &lift_panhead_n},
+          {"u_rel_mps", &u_rel_mps},
+          {"p_pa", &p_pa},
+          {"rho_kgm3", &rho_kgm3},
+          {"roof_displacement_m", &roof_displacement_m},
+          {"roof_velocity_mps", &roof_velocity_mps}};
+}
+
+std::vector<PassageSeries::ConstColumn> PassageSeries::Columns() const {
+  std::vector<ConstColumn> columns;
+  for (const Column& c : const_cast<PassageSeries*>(this)->Columns())
+    columns.push_back({c.name, c.values});
+  return columns;
 }
 
 PassageSummary PassageIntegrator::Summary() const {

@@ -1,14 +1,77 @@
 #include "panto/flow/cfd_aero.h"
 
 #include <algorithm>
+#include <chrono>
 #include <cmath>
 
 #include "panto/core/error.h"
+#include "panto/core/io.h"
 
 namespace panto::flow {
 
-CfdAeroLoads::CfdAeroLoads(const FlowCaseOptions& options, double t0_s, const InflowState& inflow)
-    : options_(options), mesh_(Mesh::Build(MakeMeshData(options.mesh))) {
+namespace {
+
+constexpr int kStrip = static_cast<int>(AeroBody::kStripSupport);
+constexpr int kBracket = static_cast<int>(AeroBody::kBracket);
+
+std::vector<double> Flat(const Eigen::Matrix4Xd& m) { return {m.data(), m.data() + m.size()}; }
+Eigen::Matrix4Xd Matrix4(const std::vector<double>& v) {
+  return Eigen::Map<const Eigen::Matrix4Xd>(v.data(), 4, static_cast<Eigen::Index>(v.size() / 4));
+}
+
+}  // namespace
+
+void CfdOptions::BindKeys(KeySchema& schema) {
+  schema.Path("coupling.flow_case", &flow_case,
+              "cfd: flow case (panto flow file with a panhead mesh): mesh, numerics, boundaries "
+              "and flow step of the coupled flow");
+  schema.StringList("coupling.flow_overrides", &flow_overrides,
+                    "cfd: key=value overrides applied to the flow case (as panto flow --set)");
+  schema.Real("coupling.warmup_s", &warmup_s, "s", Range::NonNegative(),
+              "cfd: flow alone with the bodies fixed before t = 0, past the impulsive start");
+  schema.Integer("coupling.fields_every", &fields_every, Range::AtLeast(0),
+                 "cfd: windows between flow fields stored in snapshots.h5 (0: none)");
+}
+
+bool CfdOptions::IsValid(std::string* error) const {
+  if (flow_case.empty()) {
+    *error = "coupling.flow_case is empty: run.aero_model = cfd needs a flow case";
+    return false;
+  }
+  return true;
+}
+
+FlowCaseOptions CoupledFlowOptions(const CfdOptions& o, const LoadModelContext& context) {
+  const std::string& source = context.case_source;
+  FlowCaseOptions f;
+  try {
+    f = LoadFlowCase(o.flow_case, o.flow_overrides).options;
+  } catch (const Error& e) {
+    throw Error(source + ": coupling.flow_case: " + e.what());
+  }
+  PANTO_CHECK(f.mesh.source == MeshSource::kPanhead || f.mesh.source == MeshSource::kFile, source,
+              ": coupling.flow_case ", o.flow_case, " has no panhead mesh");
+  PANTO_CHECK(f.run.dt_s <= context.window_s * (1 + 1e-9), source,
+              ": coupling.window_s = ", FormatReal(context.window_s),
+              " is shorter than the flow step flow.time.dt_s = ", FormatReal(f.run.dt_s), " of ",
+              o.flow_case);
+  PANTO_CHECK(f.flow.time.scheme == TimeScheme::kDualTimeBdf2, source, ": coupling.flow_case ",
+              o.flow_case, ": the moving panhead needs flow.time.scheme = bdf2_dual_time");
+  const InflowState& inflow0 = context.inflow0;
+  f.freestream.velocity_mps = inflow0.u_rel_mps;
+  f.freestream.pressure_pa = inflow0.p_pa;
+  f.freestream.temperature_k =
+      inflow0.p_pa / (inflow0.rho_kgm3 * f.flow.gas.gas_constant_j_per_kg_k);
+  return f;
+}
+
+CfdAeroLoads::CfdAeroLoads(const FlowCaseOptions& options, double warmup_s,
+                           const InflowState& inflow, int fields_every)
+    : options_(options),
+      warmup_s_(warmup_s),
+      fields_every_(fields_every),
+      mesh_(Mesh::Build(MakeMeshData(options.mesh))) {
+  const double t0_s = -warmup_s;
   PANTO_CHECK(HasPanheadGroups(mesh_), "aero model cfd: the flow mesh (" + mesh_.source() +
                                            ") has no panhead groups (strip_front, strip_rear, "
                                            "bracket, roof)");
@@ -41,8 +104,7 @@ CfdAeroLoads::CfdAeroLoads(const FlowCaseOptions& options, double t0_s, const In
             if (body == kRoofBody) {
               w0 = window_.roof_w_begin_mps, w1 = window_.roof_w_end_mps;
             } else {
-              const int a = body == kStripSupportBody ? static_cast<int>(AeroBody::kStripSupport)
-                                                      : static_cast<int>(AeroBody::kBracket);
+              const int a = body == kStripSupportBody ? kStrip : kBracket;
               w0 = window_.begin.w_mps[a], w1 = window_.end.w_mps[a];
             }
             return Vec2(0.0, w0 + f * (w1 - w0));
@@ -68,7 +130,23 @@ InflowState CfdAeroLoads::InflowAt(double t) const {
           a.rho_kgm3 + f * (b.rho_kgm3 - a.rho_kgm3)};
 }
 
-AeroForces CfdAeroLoads::Advance(const AeroWindow& window) {
+ModelStatus CfdAeroLoads::Start(AeroForces* forces) {
+  *forces = AeroForces{};
+  // No warm-up: the pantograph starts without wind loads and meets the impulsive start.
+  if (warmup_s_ <= 0) return ModelStatus::Success();
+  const auto wall_start = std::chrono::steady_clock::now();
+  AeroWindow w;
+  w.t_begin_s = -warmup_s_;
+  w.t_end_s = 0.0;
+  w.inflow_begin = w.inflow_end = window_.inflow_begin;
+  const ModelStatus status = Advance(w, forces);
+  if (status.ok) Accept();
+  warmup_wall_s_ =
+      std::chrono::duration<double>(std::chrono::steady_clock::now() - wall_start).count();
+  return status.ok ? status : ModelStatus::Failure("the warm-up: " + status.message);
+}
+
+ModelStatus CfdAeroLoads::Advance(const AeroWindow& window, AeroForces* out) {
   const double t0 = window.t_begin_s, t1 = window.t_end_s;
   PANTO_CHECK(t1 > t0,
               "aero model cfd: window [" + FormatReal(t0) + ", " + FormatReal(t1) + "] s is empty");
@@ -92,29 +170,42 @@ AeroForces CfdAeroLoads::Advance(const AeroWindow& window) {
   warm_t1_ = t1;
   for (int k = 1; k <= n; ++k) {
     const double t = t0 + k * dt, f = Fraction(t);
-    const int s = static_cast<int>(AeroBody::kStripSupport),
-              b = static_cast<int>(AeroBody::kBracket);
+    const int s = kStrip, b = kBracket;
     dz[kStripSupportBody] = window.begin.z_m[s] + f * (window.end.z_m[s] - window.begin.z_m[s]);
     dz[kBracketBody] = window.begin.z_m[b] + f * (window.end.z_m[b] - window.begin.z_m[b]);
     dz[kRoofBody] = window.roof_z_begin_m + f * (window.roof_z_end_m - window.roof_z_begin_m);
     const double step = k == n ? t1 - solver_->time() : dt;
-    const std::vector<Vec2>& nodes = motion_->NodesAt(dz, solver_->threads());
-    const StepReport r = repeat ? solver_->Step(step, nodes,
-                                                {&last_states_[k - 1], reference_norms_[k - 1]})
-                                : solver_->Step(step, nodes);
+    // A motion the mesh cannot absorb (an inverted cell) is the coupled run's numerical
+    // failure, not bad input: it comes back as the window's status.
+    const std::vector<Vec2>* nodes_at = nullptr;
+    try {
+      nodes_at = &motion_->NodesAt(dz, solver_->threads());
+    } catch (const Error& e) {
+      warm_t0_ = warm_t1_ = std::numeric_limits<double>::quiet_NaN();
+      return ModelStatus::Failure(std::string("at t = ") + FormatReal(t0 + k * dt) +
+                                  " s: " + e.what());
+    }
+    const std::vector<Vec2>& nodes = *nodes_at;
+    const StepReport r =
+        repeat ? solver_->Step(step, nodes, {&last_states_[k - 1], reference_norms_[k - 1]})
+               : solver_->Step(step, nodes);
     if (!repeat) reference_norms_[k - 1] = r.initial_norm;
     last_states_[k - 1] = solver_->conservative();
     ++steps_;
     if (!r.converged) ++not_converged_;
     halved_updates_ += r.halved_updates;
-    PANTO_CHECK(!r.failed, "aero model cfd: the flow failed at t = " + FormatReal(r.time_s) +
-                               " s: " + r.message);
+    if (r.failed) {
+      // The next attempt must not warm-start from a failed state.
+      warm_t0_ = warm_t1_ = std::numeric_limits<double>::quiet_NaN();
+      return ModelStatus::Failure("the flow failed at t = " + FormatReal(r.time_s) +
+                                  " s: " + r.message);
+    }
   }
   forces_ = PanheadForcesOf(*solver_, options_.mesh.panhead.geometry);
-  AeroForces out;
-  out[AeroBody::kStripSupport] = forces_.strip_support.y();
-  out[AeroBody::kBracket] = forces_.bracket.y();
-  return out;
+  *out = AeroForces{};
+  (*out)[AeroBody::kStripSupport] = forces_.strip_support.y();
+  (*out)[AeroBody::kBracket] = forces_.bracket.y();
+  return ModelStatus::Success();
 }
 
 void CfdAeroLoads::Accept() {
@@ -122,13 +213,129 @@ void CfdAeroLoads::Accept() {
   warm_t0_ = warm_t1_ = std::numeric_limits<double>::quiet_NaN();  // the next window is new
 }
 
-void CfdAeroLoads::RestoreAccepted(const FlowSolver::Checkpoint& checkpoint, long steps,
-                                   long not_converged) {
-  solver_->Restore(checkpoint);  // throws for a checkpoint of another mesh
-  accepted_ = checkpoint;
+std::map<std::string, double> CfdAeroLoads::Outputs() const {
+  const PanheadForces& f = forces_;
+  return {{"lift_strip_support_n", f.strip_support.y()},
+          {"drag_strip_support_n", f.strip_support.x()},
+          {"lift_bracket_n", f.bracket.y()},
+          {"drag_bracket_n", f.bracket.x()},
+          {"lift_panhead_n", f.panhead().y()},
+          {"drag_panhead_n", f.panhead().x()}};
+}
+
+std::vector<float> CfdAeroLoads::Field(long windows) const {
+  if (fields_every_ <= 0 || windows % fields_every_ != 0) return {};
+  const Eigen::Matrix4Xd& u = solver_->conservative();
+  return {u.data(), u.data() + u.size()};
+}
+
+void CfdAeroLoads::FieldMesh(std::vector<double>* nodes, std::vector<int>* cells) const {
+  nodes->clear();
+  for (int i = 0; i < mesh_.num_nodes(); ++i)
+    nodes->insert(nodes->end(), {mesh_.nodes()[i].x(), mesh_.nodes()[i].y()});
+  cells->assign(4 * static_cast<size_t>(mesh_.num_cells()), -1);
+  for (int cell = 0; cell < mesh_.num_cells(); ++cell)
+    for (int j = 0; j < mesh_.cell_node_count(cell); ++j)
+      (*cells)[4 * cell + j] = mesh_.cell_nodes_begin(cell)[j];
+}
+
+std::map<std::string, double> CfdAeroLoads::Parameters() const {
+  return {{"flow_dt_s", options_.run.dt_s}};
+}
+
+std::vector<ModelCounter> CfdAeroLoads::Counters() const {
+  return {{"flow_cells", static_cast<double>(mesh_.num_cells())},
+          {"flow_dt_s", options_.run.dt_s, false},
+          {"flow_steps", static_cast<double>(steps_)},
+          {"flow_steps_not_converged", static_cast<double>(not_converged_)},
+          {"flow_residual_evaluations",
+           static_cast<double>(evaluations_offset_ + solver_->residual_evaluations())},
+          {"flow_halved_updates", static_cast<double>(halved_updates_)},
+          {"warmup_s", warmup_s_, false},
+          {"warmup_wall_s", warmup_wall_s_, false}};
+}
+
+std::vector<std::string> CfdAeroLoads::Warnings() const {
+  std::vector<std::string> w;
+  if (halved_updates_ > 0)
+    w.push_back(std::to_string(halved_updates_) +
+                " inner updates of the flow were halved to keep density and pressure positive");
+  if (not_converged_ > 0)
+    w.push_back(std::to_string(not_converged_) +
+                " flow steps ended at flow.time.max_inner before the inner residual fell by "
+                "flow.time.inner_tolerance");
+  return w;
+}
+
+void CfdAeroLoads::Save(Hdf5Writer& h5, const std::string& g) const {
+  const FlowSolver::Checkpoint& f = accepted_;
+  h5.WriteString(g + "/model", name());
+  h5.WriteScalar(g + "/cells", mesh_.num_cells());
+  h5.WriteVector(g + "/u", Flat(f.u));
+  h5.WriteVector(g + "/u_n", Flat(f.u_n));
+  h5.WriteVector(g + "/u_nm1", Flat(f.u_nm1));
+  h5.WriteScalar(g + "/time_s", f.time_s);
+  h5.WriteScalar(g + "/dt_previous_s", f.dt_previous);
+  h5.WriteScalar(g + "/steps_taken", f.steps_taken);
+  h5.WriteScalar(g + "/moving", f.moving ? 1 : 0);
+  std::vector<double> nodes;
+  for (const auto& p : f.nodes) nodes.insert(nodes.end(), {p.x(), p.y()});
+  h5.WriteVector(g + "/nodes", nodes);
+  h5.WriteVector(g + "/swept_previous", f.swept_previous);
+  h5.WriteVector(g + "/area_n", f.area_n);
+  h5.WriteVector(g + "/area_nm1", f.area_nm1);
+  h5.WriteVector(g + "/incoming", f.incoming);
+  h5.WriteScalar(g + "/steps", static_cast<double>(steps_));
+  h5.WriteScalar(g + "/steps_not_converged", static_cast<double>(not_converged_));
+  h5.WriteScalar(g + "/halved_updates", static_cast<double>(halved_updates_));
+  h5.WriteScalar(g + "/residual_evaluations",
+                 static_cast<double>(evaluations_offset_ + solver_->residual_evaluations()));
+  h5.WriteScalar(g + "/warmup_wall_s", warmup_wall_s_);
+}
+
+void CfdAeroLoads::Restore(const Hdf5Reader& h5, const std::string& g) {
+  const std::string model = h5.String(g + "/model");
+  PANTO_CHECK(model == name(), h5.path(), ": the checkpoint is of aero model ", model, ", not ",
+              name());
+  const double cells = h5.Scalar(g + "/cells");
+  PANTO_CHECK(cells == mesh_.num_cells(), h5.path(), ": the checkpoint's flow has ", cells,
+              " cells, the case's mesh ", mesh_.num_cells());
+  FlowSolver::Checkpoint f;
+  f.u = Matrix4(h5.Vector(g + "/u"));
+  f.u_n = Matrix4(h5.Vector(g + "/u_n"));
+  f.u_nm1 = Matrix4(h5.Vector(g + "/u_nm1"));
+  f.time_s = h5.Scalar(g + "/time_s");
+  f.dt_previous = h5.Scalar(g + "/dt_previous_s");
+  f.steps_taken = static_cast<int>(h5.Scalar(g + "/steps_taken"));
+  f.moving = h5.Scalar(g + "/moving") != 0.0;
+  const std::vector<double> nodes = h5.Vector(g + "/nodes");
+  for (size_t i = 0; i + 1 < nodes.size(); i += 2) f.nodes.emplace_back(nodes[i], nodes[i + 1]);
+  f.swept_previous = h5.Vector(g + "/swept_previous");
+  f.area_n = h5.Vector(g + "/area_n");
+  f.area_nm1 = h5.Vector(g + "/area_nm1");
+  f.incoming = h5.Vector(g + "/incoming");
+  solver_->Restore(f);  // throws for a checkpoint of another mesh
+  accepted_ = f;
   warm_t0_ = warm_t1_ = std::numeric_limits<double>::quiet_NaN();
-  steps_ = steps;
-  not_converged_ = not_converged;
+  steps_ = static_cast<long>(h5.Scalar(g + "/steps"));
+  not_converged_ = static_cast<long>(h5.Scalar(g + "/steps_not_converged"));
+  halved_updates_ = static_cast<long>(h5.Scalar(g + "/halved_updates"));
+  evaluations_offset_ =
+      static_cast<long>(h5.Scalar(g + "/residual_evaluations")) - solver_->residual_evaluations();
+  warmup_wall_s_ = h5.Scalar(g + "/warmup_wall_s");
+}
+
+void RegisterCfdLoadModel(LoadModelRegistry& registry) {
+  LoadModelEntry cfd;
+  cfd.name = "cfd";
+  cfd.doc = "the panhead's 2D flow, coupled window by window (the coupling section)";
+  cfd.new_options = [] { return std::make_unique<CfdOptions>(); };
+  cfd.make_windowed = [](const LoadModelOptions& o, const LoadModelContext& c) {
+    const auto& options = static_cast<const CfdOptions&>(o);
+    return std::make_unique<CfdAeroLoads>(CoupledFlowOptions(options, c), options.warmup_s,
+                                          c.inflow0, options.fields_every);
+  };
+  registry.Add(std::move(cfd));
 }
 
 }  // namespace panto::flow

@@ -11,6 +11,7 @@
 #include <Eigen/LU>
 
 #include "panto/core/error.h"
+#include "panto/core/threads.h"
 
 namespace panto::flow {
 
@@ -221,8 +222,9 @@ FlowSolver::FlowSolver(const Mesh& mesh, const FlowOptions& options,
                                  mesh.source() + ") has no boundary condition");
 
 #ifdef _OPENMP
-  // omp_get_num_procs, not omp_get_max_threads: Gmsh sets the latter to 1 while it meshes.
-  threads_ = options_.time.threads > 0 ? options_.time.threads : omp_get_num_procs();
+  // The cores this process may use (affinity mask, cgroup quota) or OMP_NUM_THREADS, not
+  // omp_get_max_threads: Gmsh sets the latter to 1 while it meshes.
+  threads_ = ResolveThreads(options_.time.threads);
 #else
   threads_ = 1;
 #endif
@@ -994,10 +996,7 @@ void FlowSolver::NewtonKrylovUpdate(double t_new, double linear_tolerance) {
   cs_.setZero(m);
   sn_.setZero(m);
   auto& h = h_;
-  auto& g = g_;
-  auto& cs = cs_;
-  auto& sn = sn_;
-  g[0] = beta;
+  g_[0] = beta;
   // Norm of the unknowns' state, in acoustic units.
   const double u_norm = std::sqrt(sum_cells([&](int c) {
     u_base_.col(c) = u_.col(c);
@@ -1055,42 +1054,52 @@ void FlowSolver::NewtonKrylovUpdate(double t_new, double linear_tolerance) {
     }
     // A zero norm ends the iteration below (the residual is then met exactly).
     if (h(j + 1, j) > 0) scale_vj = 1.0 / h(j + 1, j);
-    for (int i = 0; i < j; ++i) {  // earlier rotations on the new column
-      const double a = h(i, j), b = h(i + 1, j);
-      h(i, j) = cs[i] * a + sn[i] * b;
-      h(i + 1, j) = -sn[i] * a + cs[i] * b;
-    }
-    const double r = std::hypot(h(j, j), h(j + 1, j));
-    cs[j] = r > 0 ? h(j, j) / r : 1.0;
-    sn[j] = r > 0 ? h(j + 1, j) / r : 0.0;
-    h(j, j) = r;
-    h(j + 1, j) = 0;
-    g[j + 1] = -sn[j] * g[j];
-    g[j] = cs[j] * g[j];
-    if (std::abs(g[j + 1]) <= linear_tolerance * beta || !(h(j, j) > 0)) {
+    if (GivensRotateColumn(j, linear_tolerance * beta)) {
       ++j;
       break;
     }
   }
   krylov_iterations_ += j;
+  KrylovCorrection(j);
+}
+
+bool FlowSolver::GivensRotateColumn(int j, double residual_target) {
+  auto& h = h_;
+  auto& g = g_;
+  auto& cs = cs_;
+  auto& sn = sn_;
+  for (int i = 0; i < j; ++i) {  // earlier rotations on the new column
+    const double a = h(i, j), b = h(i + 1, j);
+    h(i, j) = cs[i] * a + sn[i] * b;
+    h(i + 1, j) = -sn[i] * a + cs[i] * b;
+  }
+  const double r = std::hypot(h(j, j), h(j + 1, j));
+  cs[j] = r > 0 ? h(j, j) / r : 1.0;
+  sn[j] = r > 0 ? h(j + 1, j) / r : 0.0;
+  h(j, j) = r;
+  h(j + 1, j) = 0;
+  g[j + 1] = -sn[j] * g[j];
+  g[j] = cs[j] * g[j];
+  return std::abs(g[j + 1]) <= residual_target || !(h(j, j) > 0);
+}
+
+void FlowSolver::KrylovCorrection(int j) {
   // du = Z y with H y = g (upper triangular after the rotations).
+  const int m = options_.time.krylov_dimension;
   y_.setZero(m);  // the first j entries are used; a fixed size keeps the heap out of the step
   auto& y = y_;
   for (int i = j - 1; i >= 0; --i) {
-    double sum = g[i];
-    for (int k = i + 1; k < j; ++k) sum -= h(i, k) * y[k];
-    y[i] = h(i, i) != 0 ? sum / h(i, i) : 0.0;
+    double sum = g_[i];
+    for (int k = i + 1; k < j; ++k) sum -= h_(i, k) * y[k];
+    y[i] = h_(i, i) != 0 ? sum / h_(i, i) : 0.0;
   }
-  ForEachCell(nc, threads_, [&](int c) {
+  ForEachCell(mesh_.num_cells(), threads_, [&](int c) {
     for (int i = 0; i < j; ++i) du_.col(c) += y[i] * krylov_z_[i].col(c);
     u_.col(c) = u_base_.col(c);
   });
 }
 
-StepReport FlowSolver::StepDualTime(double dt) {
-  StepReport report;
-  const int nc = mesh_.num_cells();
-  const double t_new = time_s_ + dt;
+void FlowSolver::BeginDualTimeStep(double dt) {
   // BDF2 with a variable step (BDF1 on the first step): dU/dt ~ (a0 U + a1 U^n + a2 U^n-1)/dt.
   double a0 = 1, a1 = -1, a2 = 0;
   if (steps_taken_ > 0) {
@@ -1108,6 +1117,9 @@ StepReport FlowSolver::StepDualTime(double dt) {
       grid_flux_[fi] = (a0 * swept_[fi] - a2 * swept_previous_[fi]) / dt;
   }
   u_n_ = u_;
+}
+
+double FlowSolver::InitialGuess(double dt, double t_new) {
   // Initial guess: linear extrapolation in time when asked for (and physical). It saves inner
   // iterations when the step resolves the flow, as the panhead cases' does, but amplifies the
   // error left by unconverged inner iterations when the step is long (docs/design_notes.md), so
@@ -1137,6 +1149,53 @@ StepReport FlowSolver::StepDualTime(double dt) {
       reference_norm = UnsteadyNorm(residual_);
     }
   }
+  return reference_norm;
+}
+
+bool FlowSolver::ApplyInnerUpdate(StepReport* report) {
+  // An inexact Newton (or LU-SGS) update can overshoot into negative density or pressure in
+  // a cell where the flow changes fast; a shorter step in the same direction is still a
+  // descent step. Halve it, down to 1/1024, before giving up; a physical update is untouched,
+  // so every run that never overshoots is the same bit for bit.
+  constexpr int kMaxHalvings = 10;
+  u_ += du_;
+  double fraction = 1.0;
+  bool physical = CheckPhysical(u_, &report->message);
+  for (int h = 0; !physical && h < kMaxHalvings; ++h) {
+    fraction *= 0.5;
+    u_ -= fraction * du_;  // u = u_before + fraction du
+    physical = CheckPhysical(u_, &report->message);
+  }
+  if (fraction < 1.0 && physical) {
+    ++report->halved_updates;
+    report->message.clear();
+  }
+  return physical;
+}
+
+void FlowSolver::FinishDualTimeStep(double dt, double t_new) {
+  if (moving_) {
+    swept_previous_.swap(swept_);
+    for (int c = 0; c < mesh_.num_cells(); ++c) {
+      area_nm1_[c] = area_n_[c];
+      area_n_[c] = mesh_.cell_area(c);
+    }
+  }
+  u_nm1_ = u_n_;
+  dt_previous_ = dt;
+  time_s_ = t_new;
+  ++steps_taken_;
+  RelaxIncomingCharacteristics(dt);
+  // The last evaluation was at the final state and time: forces and gradients are current, but
+  // residual_ holds the unsteady residual, so the next explicit use must re-evaluate.
+  evaluated_current_ = false;
+}
+
+StepReport FlowSolver::StepDualTime(double dt) {
+  StepReport report;
+  const double t_new = time_s_ + dt;
+  BeginDualTimeStep(dt);
+  const double reference_norm = InitialGuess(dt, t_new);
   const bool krylov = options_.time.inner_solver == InnerSolver::kNewtonKrylov;
   const long krylov_before = krylov_iterations_;
   double norm0 = 0, norm = 0;
@@ -1162,24 +1221,7 @@ StepReport FlowSolver::StepDualTime(double dt) {
       stage_rhs_ = -residual_;
       LuSgsSweep(stage_rhs_, du_);
     }
-    // An inexact Newton (or LU-SGS) update can overshoot into negative density or pressure in
-    // a cell where the flow changes fast; a shorter step in the same direction is still a
-    // descent step. Halve it, down to 1/1024, before giving up; a physical update is untouched,
-    // so every run that never overshoots is the same bit for bit.
-    constexpr int kMaxHalvings = 10;
-    u_ += du_;
-    double fraction = 1.0;
-    bool physical = CheckPhysical(u_, &report.message);
-    for (int h = 0; !physical && h < kMaxHalvings; ++h) {
-      fraction *= 0.5;
-      u_ -= fraction * du_;  // u = u_before + fraction du
-      physical = CheckPhysical(u_, &report.message);
-    }
-    if (fraction < 1.0 && physical) {
-      ++report.halved_updates;
-      report.message.clear();
-    }
-    if (!physical) {
+    if (!ApplyInnerUpdate(&report)) {
       u_ = u_n_;
       Evaluate(u_, time_s_, residual_);
       evaluated_current_ = true;
@@ -1193,21 +1235,7 @@ StepReport FlowSolver::StepDualTime(double dt) {
   report.krylov_iterations = static_cast<int>(krylov_iterations_ - krylov_before);
   report.residual_drop = norm0 > 0 ? norm / norm0 : 0.0;
   report.initial_norm = norm0;
-  if (moving_) {
-    swept_previous_.swap(swept_);
-    for (int c = 0; c < nc; ++c) {
-      area_nm1_[c] = area_n_[c];
-      area_n_[c] = mesh_.cell_area(c);
-    }
-  }
-  u_nm1_ = u_n_;
-  dt_previous_ = dt;
-  time_s_ = t_new;
-  ++steps_taken_;
-  RelaxIncomingCharacteristics(dt);
-  // The last evaluation was at the final state and time: forces and gradients are current, but
-  // residual_ holds the unsteady residual, so the next explicit use must re-evaluate.
-  evaluated_current_ = false;
+  FinishDualTimeStep(dt, t_new);
   report.time_s = time_s_;
   return report;
 }

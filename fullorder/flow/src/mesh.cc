@@ -81,23 +81,14 @@ struct RawFace {
   int n0, n1;  // counter-clockwise in the left cell
 };
 
-}  // namespace
-
-Mesh Mesh::Build(const MeshData& data, const std::vector<PeriodicPair>& periodic) {
+// Checks every cell in the file's numbering (messages name the file's cell): node count and
+// indices, area, convexity. Returns the sign that makes the cells counter-clockwise: Gmsh writes
+// every cell of a surface with the surface's orientation, which may be clockwise. The majority
+// sets it; a cell against the majority is inverted.
+double CheckedOrientation(const MeshData& data) {
   const std::string& src = data.source;
-  PANTO_CHECK(!data.cells.empty(), src + ": the mesh has no 2D cells");
-  PANTO_CHECK(data.edges.size() == data.edge_groups.size(),
-              src + ": boundary edges and their groups differ in number");
-  Mesh m;
-  m.source_ = src;
-  // Cells are checked in the file's numbering (messages name the file's cell) and stored in
-  // Hilbert order.
-  m.nodes_ = data.nodes;
   const int n_nodes = static_cast<int>(data.nodes.size());
   const int n_cells = static_cast<int>(data.cells.size());
-
-  // Orientation: Gmsh writes every cell of a surface with the surface's orientation, which may be
-  // clockwise. The majority sets it; a cell against the majority is inverted.
   std::vector<double> signed_area(n_cells);
   int clockwise = 0;
   for (int c = 0; c < n_cells; ++c) {
@@ -112,10 +103,6 @@ Mesh Mesh::Build(const MeshData& data, const std::vector<PeriodicPair>& periodic
     if (signed_area[c] < 0) ++clockwise;
   }
   const double sign = 2 * clockwise > n_cells ? -1.0 : 1.0;
-
-  m.cell_node_offsets_.assign(1, 0);
-  m.cell_area_.resize(n_cells);
-  m.cell_centroid_.resize(n_cells);
   for (int c = 0; c < n_cells; ++c) {
     const std::vector<int>& cell = data.cells[c];
     const double area = sign * signed_area[c];
@@ -134,29 +121,31 @@ Mesh Mesh::Build(const MeshData& data, const std::vector<PeriodicPair>& periodic
                       " is not convex (a corner turns the wrong way)");
     }
   }
-  for (int c : HilbertOrder(data)) {
-    std::vector<int> cell = data.cells[c];
-    if (sign < 0) std::reverse(cell.begin(), cell.end());
-    m.cell_nodes_.insert(m.cell_nodes_.end(), cell.begin(), cell.end());
-    m.cell_node_offsets_.push_back(static_cast<int>(m.cell_nodes_.size()));
-  }
+  return sign;
+}
 
-  // Faces from shared edges.
-  std::unordered_map<uint64_t, int> edge_to_face;
-  edge_to_face.reserve(static_cast<size_t>(n_cells) * 2);
-  std::vector<RawFace> raw;
-  raw.reserve(static_cast<size_t>(n_cells) * 2);
+// The faces of the stored cells from their shared edges, and each edge's face.
+struct RawFaces {
+  std::vector<RawFace> faces;
+  std::unordered_map<uint64_t, int> by_edge;
+};
+RawFaces FacesFromSharedEdges(const Mesh& m, const MeshData& data) {
+  const std::string& src = data.source;
+  const int n_cells = m.num_cells();
+  RawFaces r;
+  r.by_edge.reserve(static_cast<size_t>(n_cells) * 2);
+  r.faces.reserve(static_cast<size_t>(n_cells) * 2);
   for (int c = 0; c < n_cells; ++c) {
     const int* nodes = m.cell_nodes_begin(c);
     const int count = m.cell_node_count(c);
     for (int k = 0; k < count; ++k) {
       const int a = nodes[k], b = nodes[(k + 1) % count];
       const auto [it, inserted] =
-          edge_to_face.try_emplace(EdgeKey(a, b), static_cast<int>(raw.size()));
+          r.by_edge.try_emplace(EdgeKey(a, b), static_cast<int>(r.faces.size()));
       if (inserted) {
-        raw.push_back({c, -1, a, b});
+        r.faces.push_back({c, -1, a, b});
       } else {
-        RawFace& f = raw[it->second];
+        RawFace& f = r.faces[it->second];
         PANTO_CHECK(f.right < 0, src + ": the edge " + PointText(data.nodes[a]) + "-" +
                                      PointText(data.nodes[b]) +
                                      " is shared by more than two cells");
@@ -167,50 +156,65 @@ Mesh Mesh::Build(const MeshData& data, const std::vector<PeriodicPair>& periodic
       }
     }
   }
+  return r;
+}
 
-  // Boundary faces get the group of their edge in the file.
-  std::vector<int> face_group(raw.size(), -1);
+// Boundary faces get the group of their edge in the file; every boundary face must have one.
+std::vector<int> GroupsOfBoundaryFaces(const MeshData& data, const RawFaces& raw) {
+  std::vector<int> face_group(raw.faces.size(), -1);
   for (size_t e = 0; e < data.edges.size(); ++e) {
-    const auto it = edge_to_face.find(EdgeKey(data.edges[e][0], data.edges[e][1]));
-    if (it == edge_to_face.end() || raw[it->second].right >= 0) continue;  // an internal line
+    const auto it = raw.by_edge.find(EdgeKey(data.edges[e][0], data.edges[e][1]));
+    if (it == raw.by_edge.end() || raw.faces[it->second].right >= 0) continue;  // internal line
     face_group[it->second] = data.edge_groups[e];
   }
   int unnamed = 0;
   Vec2 unnamed_at(0, 0);
-  for (size_t f = 0; f < raw.size(); ++f) {
-    if (raw[f].right < 0 && face_group[f] < 0) {
-      if (unnamed++ == 0) unnamed_at = 0.5 * (data.nodes[raw[f].n0] + data.nodes[raw[f].n1]);
+  for (size_t f = 0; f < raw.faces.size(); ++f) {
+    const RawFace& r = raw.faces[f];
+    if (r.right < 0 && face_group[f] < 0) {
+      if (unnamed++ == 0) unnamed_at = 0.5 * (data.nodes[r.n0] + data.nodes[r.n1]);
     }
   }
   PANTO_CHECK(unnamed == 0,
-              src + ": " + std::to_string(unnamed) +
+              data.source + ": " + std::to_string(unnamed) +
                   " boundary edges belong to no named boundary group (the first near " +
                   PointText(unnamed_at) + "); give every boundary curve a physical group");
+  return face_group;
+}
 
-  // Periodic pairs: match the faces of the two groups under the translation between them and
-  // snap the second group's nodes onto the first's, translated. Generators place the nodes of
-  // opposite sides independently (Gmsh to about 1e-11), and without the snap the cells on one
-  // side would not quite close, which a uniform flow would notice.
-  std::vector<bool> glued(data.group_names.size(), false);
-  std::vector<std::array<int, 2>> periodic_faces;  // (face of first, face of second)
-  std::vector<Vec2> periodic_shift;                // per pair in periodic_faces
+// Periodic pairs: match the faces of the two groups under the translation between them and
+// snap the second group's nodes onto the first's, translated. Generators place the nodes of
+// opposite sides independently (Gmsh to about 1e-11), and without the snap the cells on one
+// side would not quite close, which a uniform flow would notice.
+struct PeriodicFaces {
+  std::vector<bool> glued;                // per group of the file
+  std::vector<std::array<int, 2>> faces;  // (face of first, face of second)
+  std::vector<Vec2> shift;                // per pair in faces
+};
+PeriodicFaces GluePeriodicGroups(const MeshData& data, const std::vector<PeriodicPair>& periodic,
+                                 const std::vector<RawFace>& raw,
+                                 const std::vector<int>& face_group, std::vector<Vec2>* nodes) {
+  const std::string& src = data.source;
+  std::vector<Vec2>& n = *nodes;
+  PeriodicFaces p;
+  p.glued.assign(data.group_names.size(), false);
   auto group_index = [&](const std::string& name) {
     const auto it = std::find(data.group_names.begin(), data.group_names.end(), name);
     PANTO_CHECK(it != data.group_names.end(),
                 src + ": periodic group '" + name + "' is not a boundary group of the mesh");
     return static_cast<int>(it - data.group_names.begin());
   };
-  auto mid = [&](int f) { return Vec2(0.5 * (m.nodes_[raw[f].n0] + m.nodes_[raw[f].n1])); };
+  auto mid = [&](int f) { return Vec2(0.5 * (n[raw[f].n0] + n[raw[f].n1])); };
   for (const PeriodicPair& pair : periodic) {
     const int ga = group_index(pair.first), gb = group_index(pair.second);
-    PANTO_CHECK(ga != gb && !glued[ga] && !glued[gb],
+    PANTO_CHECK(ga != gb && !p.glued[ga] && !p.glued[gb],
                 src + ": periodic pair " + pair.first + "/" + pair.second + " repeats a group");
     std::vector<int> fa, fb;
     Vec2 ca(0, 0), cb(0, 0);
     double extent = 0;
     for (size_t f = 0; f < raw.size(); ++f) {
       if (raw[f].right >= 0) continue;
-      extent = std::max(extent, (m.nodes_[raw[f].n0] - m.nodes_[raw[f].n1]).norm());
+      extent = std::max(extent, (n[raw[f].n0] - n[raw[f].n1]).norm());
       if (face_group[f] == ga) fa.push_back(static_cast<int>(f)), ca += mid(static_cast<int>(f));
       if (face_group[f] == gb) fb.push_back(static_cast<int>(f)), cb += mid(static_cast<int>(f));
     }
@@ -221,7 +225,7 @@ Mesh Mesh::Build(const MeshData& data, const std::vector<PeriodicPair>& periodic
     const Vec2 shift = cb / static_cast<double>(fb.size()) - ca / static_cast<double>(fa.size());
     // Match by position along the groups.
     std::multimap<double, int> by_position;
-    const Vec2 along = (m.nodes_[raw[fa[0]].n1] - m.nodes_[raw[fa[0]].n0]).normalized();
+    const Vec2 along = (n[raw[fa[0]].n1] - n[raw[fa[0]].n0]).normalized();
     for (int f : fb) by_position.emplace((mid(f) - shift).dot(along), f);
     const double tolerance = 1e-6 * extent;
     for (int f : fa) {
@@ -236,15 +240,45 @@ Mesh Mesh::Build(const MeshData& data, const std::vector<PeriodicPair>& periodic
                   src + ": periodic groups " + pair.first + "/" + pair.second +
                       " are one cell apart; a periodic direction needs at least two cells");
       for (int node : {raw[g].n0, raw[g].n1}) {
-        const Vec2 a0 = m.nodes_[raw[f].n0] + shift, a1 = m.nodes_[raw[f].n1] + shift;
-        m.nodes_[node] = (m.nodes_[node] - a0).norm() < (m.nodes_[node] - a1).norm() ? a0 : a1;
+        const Vec2 a0 = n[raw[f].n0] + shift, a1 = n[raw[f].n1] + shift;
+        n[node] = (n[node] - a0).norm() < (n[node] - a1).norm() ? a0 : a1;
       }
-      periodic_faces.push_back({f, g});
-      periodic_shift.push_back(shift);
+      p.faces.push_back({f, g});
+      p.shift.push_back(shift);
       by_position.erase(it);
     }
-    glued[ga] = glued[gb] = true;
+    p.glued[ga] = p.glued[gb] = true;
   }
+  return p;
+}
+
+}  // namespace
+
+Mesh Mesh::Build(const MeshData& data, const std::vector<PeriodicPair>& periodic) {
+  const std::string& src = data.source;
+  PANTO_CHECK(!data.cells.empty(), src + ": the mesh has no 2D cells");
+  PANTO_CHECK(data.edges.size() == data.edge_groups.size(),
+              src + ": boundary edges and their groups differ in number");
+  Mesh m;
+  m.source_ = src;
+  // Cells are checked in the file's numbering and stored in Hilbert order.
+  m.nodes_ = data.nodes;
+  const int n_cells = static_cast<int>(data.cells.size());
+  const double sign = CheckedOrientation(data);
+  m.cell_node_offsets_.assign(1, 0);
+  m.cell_area_.resize(n_cells);
+  m.cell_centroid_.resize(n_cells);
+  for (int c : HilbertOrder(data)) {
+    std::vector<int> cell = data.cells[c];
+    if (sign < 0) std::reverse(cell.begin(), cell.end());
+    m.cell_nodes_.insert(m.cell_nodes_.end(), cell.begin(), cell.end());
+    m.cell_node_offsets_.push_back(static_cast<int>(m.cell_nodes_.size()));
+  }
+
+  const RawFaces raw_faces = FacesFromSharedEdges(m, data);
+  const std::vector<RawFace>& raw = raw_faces.faces;
+  const std::vector<int> face_group = GroupsOfBoundaryFaces(data, raw_faces);
+  PeriodicFaces periodic_faces = GluePeriodicGroups(data, periodic, raw, face_group, &m.nodes_);
 
   auto make_face = [&](const RawFace& r, int group) {
     Face f;
@@ -261,17 +295,17 @@ Mesh Mesh::Build(const MeshData& data, const std::vector<PeriodicPair>& periodic
   for (size_t f = 0; f < raw.size(); ++f)
     if (raw[f].right >= 0) m.faces_.push_back(make_face(raw[f], -1));
   m.first_periodic_face_ = static_cast<int>(m.faces_.size());
-  for (size_t k = 0; k < periodic_faces.size(); ++k) {
-    Face face = make_face(raw[periodic_faces[k][0]], -1);
-    face.right = raw[periodic_faces[k][1]].left;
+  for (size_t k = 0; k < periodic_faces.faces.size(); ++k) {
+    Face face = make_face(raw[periodic_faces.faces[k][0]], -1);
+    face.right = raw[periodic_faces.faces[k][1]].left;
     m.faces_.push_back(face);
   }
-  m.periodic_shift_ = std::move(periodic_shift);
+  m.periodic_shift_ = std::move(periodic_faces.shift);
   m.num_interior_faces_ = static_cast<int>(m.faces_.size());
 
   // Boundary faces, group by group.
   for (size_t g = 0; g < data.group_names.size(); ++g) {
-    if (glued[g]) continue;
+    if (periodic_faces.glued[g]) continue;
     BoundaryGroup group{data.group_names[g], static_cast<int>(m.faces_.size()), 0};
     const int index = static_cast<int>(m.groups_.size());
     for (size_t f = 0; f < raw.size(); ++f)

@@ -74,6 +74,15 @@ LoadedCaseFile ApplyAndValidate(CaseFile& file, const KeySchema& schema,
   return {file.name(), file.source(), file.text(), schema.EffectiveText(), file.overrides()};
 }
 
+// The one body of every case loader (`panto run` cases, flow cases): binds the keys of
+// `C::options` (a BindKeys(KeySchema&, Options*) found beside the options), reads `path` (or,
+// when it is empty, `embedded_text` under the name `embedded_source`, its relative paths
+// resolved against the working directory), applies `overrides`, validates, and names the case
+// after options.run.name when that is set. Throws panto::Error with a one-line message.
+template <class C>
+C LoadCaseOf(const std::string& path, const std::vector<std::string>& overrides,
+             const std::string& embedded_text = "", const std::string& embedded_source = "");
+
 // Parses YAML text; a syntax error becomes panto::Error "SOURCE:LINE:COL: ...".
 YAML::Node ParseYaml(const std::string& text, const std::string& source);
 
@@ -86,5 +95,23 @@ std::vector<std::string> BuiltInDataFiles();
 
 // Reads a whole file; throws panto::Error "PATH: cannot read file" when it cannot.
 std::string ReadTextFile(const std::string& path);
+
+// ---- template implementation
+
+std::string CurrentDirectory();
+
+template <class C>
+C LoadCaseOf(const std::string& path, const std::vector<std::string>& overrides,
+             const std::string& embedded_text, const std::string& embedded_source) {
+  C c;
+  KeySchema schema;
+  BindKeys(schema, &c.options);
+  CaseFile file =
+      path.empty() ? CaseFile::FromText(embedded_text, embedded_source, CurrentDirectory(), schema)
+                   : CaseFile::Load(path, schema);
+  static_cast<LoadedCaseFile&>(c) = ApplyAndValidate(file, schema, overrides, c.options);
+  if (!c.options.run.name.empty()) c.name = c.options.run.name;
+  return c;
+}
 
 }  // namespace panto

@@ -82,6 +82,9 @@ class Cvode {
   // For each event function, +1/-1 if it crossed zero upwards/downwards at the last kRoot, else 0.
   const std::vector<int>& roots_found() const { return roots_found_; }
   CvodeCounters counters() const;
+  // Makes counters() report `counts` now and count on from there (a run resumed from a
+  // checkpoint reports its whole length).
+  void SetCounters(const CvodeCounters& counts);
 
  private:
   struct Impl;

@@ -83,6 +83,8 @@ class Hdf5Writer {
   Hdf5Writer& operator=(const Hdf5Writer&) = delete;
 
   void WriteVector(const std::string& dataset, const std::vector<double>& values);
+  // One value (a dataset of length 1; Hdf5Reader::Scalar reads it back).
+  void WriteScalar(const std::string& dataset, double value) { WriteVector(dataset, {value}); }
   // A row-major matrix `rows` x `cols`.
   void WriteMatrix(const std::string& dataset, const std::vector<double>& values, size_t rows,
                    size_t cols);
@@ -103,6 +105,22 @@ class Hdf5Writer {
   std::string path_, temp_path_;
   Impl* impl_;
   bool committed_ = false;
+};
+
+// Reading back what Hdf5Writer wrote, dataset by dataset from one file (checkpoints, snapshot
+// files). Every read throws panto::Error naming the file and the dataset.
+class Hdf5Reader {
+ public:
+  explicit Hdf5Reader(std::string path) : path_(std::move(path)) {}
+  const std::string& path() const { return path_; }
+  std::vector<double> Vector(const std::string& dataset) const;
+  // A dataset of exactly one value.
+  double Scalar(const std::string& dataset) const;
+  std::string String(const std::string& dataset) const;
+  bool Has(const std::string& dataset) const;
+
+ private:
+  std::string path_;
 };
 
 // Reading back what Hdf5Writer wrote (round trips, and the ROM's snapshot reader).

@@ -22,6 +22,9 @@
 
 namespace panto {
 
+class Hdf5Writer;
+class Hdf5Reader;
+
 struct SnapshotSet {
   std::string case_yaml, case_name, code_version;
   std::map<std::string, double> parameters;
@@ -46,5 +49,10 @@ struct SnapshotSet {
 void WriteSnapshots(const std::string& path, const SnapshotSet& set);
 // Reads a snapshot file back; throws panto::Error naming the file and the missing dataset.
 SnapshotSet ReadSnapshots(const std::string& path);
+
+// The same layout under `group` ("" = the file's root) of a file being written or read: a
+// checkpoint keeps the snapshots so far this way, in the format of snapshots.h5.
+void WriteSnapshots(Hdf5Writer& h5, const std::string& group, const SnapshotSet& set);
+SnapshotSet ReadSnapshots(const Hdf5Reader& h5, const std::string& group);
 
 }  // namespace panto

@@ -36,4 +36,13 @@ struct Spectrum {
 // sum(density) * df = mean(x^2) holds to round-off; other windows preserve it on average.
 Spectrum WelchPsd(std::span<const double> x, double dt_s, const WelchOptions& options);
 
+// The frequencies of the local maxima of a spectrum above `f_min`, strongest first, at most
+// `count` of them.
+std::vector<double> DominantFrequencies(const Spectrum& s, double f_min, size_t count);
+
+// The frequency of the highest peak of a signal sampled at times `t` (uniformly), from Welch's
+// estimate with segments of two thirds of the record and half overlap; 0 for a record shorter
+// than 16 samples or a flat one.
+double DominantFrequency(std::span<const double> t, std::span<const double> x);
+
 }  // namespace panto

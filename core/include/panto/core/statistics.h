@@ -16,6 +16,13 @@ struct Statistics {
 // Precondition: `values` is not empty.
 Statistics ComputeStatistics(std::span<const double> values);
 
+// Root mean square; 0 for an empty record.
+double Rms(std::span<const double> values);
+
+// Frequency (Hz) of a signal sampled at times `t` from its upward crossings of its mean: the
+// crossings less one over the time between the first and the last; 0 if fewer than three.
+double CrossingFrequency(std::span<const double> t, std::span<const double> x);
+
 // Standard error of the mean of a correlated record by batch means: the record is cut into
 // `batches` consecutive equal batches (the last samples that do not fill one are left out),
 // and the error is the sample std of the batch means over sqrt(batches). Honest for a

@@ -27,6 +27,9 @@
 
 namespace panto {
 
+class Hdf5Writer;
+class Hdf5Reader;
+
 enum class AccelerationKind { kConstant, kAitken, kIqnIls };
 const EnumNames<AccelerationKind>& AccelerationNames();
 
@@ -65,6 +68,9 @@ class InterfaceAccelerator {
   };
   const State& state() const { return s_; }
   void set_state(const State& s) { s_ = s; }
+  // The state under `group` of a checkpoint, by name; Restore reads it back.
+  void Save(Hdf5Writer& h5, const std::string& group) const;
+  void Restore(const Hdf5Reader& h5, const std::string& group);
 
  private:
   Eigen::VectorXd NextIqnIls(const Eigen::VectorXd& x, const Eigen::VectorXd& h,

@@ -21,6 +21,7 @@
 
 #include <Eigen/Dense>
 
+#include "panto/core/aero.h"
 #include "panto/core/keys.h"
 #include "panto/coupling/acceleration.h"
 
@@ -33,10 +34,11 @@ class CoupledPartition {
   // Its output at the accepted state (the start of the next window).
   virtual Eigen::VectorXd AcceptedOutput() const = 0;
   // Advances over [t0, t1] from the accepted state, its input linear in time from
-  // `input_begin` to `input_end`, and returns its output at t1. Called again and again while
-  // a window is iterated; each call starts from the accepted state.
-  virtual Eigen::VectorXd Advance(double t0, double t1, const Eigen::VectorXd& input_begin,
-                                  const Eigen::VectorXd& input_end) = 0;
+  // `input_begin` to `input_end`, and writes its output at t1. Called again and again while a
+  // window is iterated; each call starts from the accepted state. A numerical failure is
+  // returned, not thrown; the accepted state is then as it was.
+  virtual ModelStatus Advance(double t0, double t1, const Eigen::VectorXd& input_begin,
+                              const Eigen::VectorXd& input_end, Eigen::VectorXd* output) = 0;
   // Makes the state of the last Advance the accepted one.
   virtual void Accept() = 0;
 };
@@ -73,6 +75,9 @@ struct WindowReport {
   int iterations = 0;
   double residual = 0;  // relative interface residual of the last iteration (tight)
   bool converged = true;
+  // A partition's failure: the window is not accepted and both partitions are left at the
+  // window's start (the caller ends the run there).
+  ModelStatus status;
 };
 
 struct CouplingCounters {
@@ -95,7 +100,8 @@ class CouplingDriver {
   CouplingDriver(CoupledPartition* flow, CoupledPartition* structure, Eigen::VectorXd motion_scale,
                  const CouplingOptions& options);
 
-  // Advances both partitions over [t0, t1] and accepts the result.
+  // Advances both partitions over [t0, t1] and accepts the result, unless a partition failed
+  // (report.status).
   WindowReport Advance(double t0, double t1);
 
   const CouplingCounters& counters() const { return counters_; }
@@ -111,6 +117,9 @@ class CouplingDriver {
   };
   State state() const;
   void set_state(const State& s);
+  // The state under `group` of a checkpoint, by name; Restore reads it back.
+  void Save(Hdf5Writer& h5, const std::string& group) const;
+  void Restore(const Hdf5Reader& h5, const std::string& group);
 
  private:
   WindowReport AdvanceTight(double t0, double t1);

@@ -12,14 +12,17 @@
 #include <string>
 #include <vector>
 
-#include "panto/aero/aero_load_model.h"
 #include "panto/catenary/catenary.h"
+#include "panto/core/aero.h"
 #include "panto/core/cvode.h"
 #include "panto/multibody/base_excitation.h"
 #include "panto/multibody/pantograph.h"
 #include "panto/tunnel/tunnel_flow.h"
 
 namespace panto {
+
+class Hdf5Writer;
+class Hdf5Reader;
 
 struct PassageOptions {
   double speed_mps = 100.0;
@@ -60,6 +63,20 @@ struct PassageSeries {
   int state_size = 0;
 
   size_t size() const { return time_s.size(); }
+
+  // Every per-sample column by its name in timeseries.csv (docs/file_formats.md), in the
+  // file's order; the one list that the CSV, the checkpoint and truncation all read.
+  struct Column {
+    const char* name;
+    std::vector<double>* values;
+  };
+  std::vector<Column> Columns();
+  // The same, read-only.
+  struct ConstColumn {
+    const char* name;
+    const std::vector<double>* values;
+  };
+  std::vector<ConstColumn> Columns() const;
 };
 
 // A located contact event: where eq. 2 changes branch.
@@ -126,8 +143,11 @@ class PassageIntegrator {
   };
   Checkpoint Save() const;
   void Restore(const Checkpoint& checkpoint);
-  // The located events up to a checkpoint read from disk (Restore keeps only a count).
-  void SetEvents(std::vector<ContactEvent> events);
+  // A checkpoint on disk under `group`, by name, with the located events and the integrator's
+  // counters so far; Restore reads it back (the series must already hold the samples it
+  // counts) and makes the summary count the whole run.
+  void Save(const Checkpoint& checkpoint, Hdf5Writer& h5, const std::string& group) const;
+  void Restore(const Hdf5Reader& h5, const std::string& group, Checkpoint* checkpoint);
 
   // The summary so far (counters, events, wall time of the integrator).
   PassageSummary Summary() const;

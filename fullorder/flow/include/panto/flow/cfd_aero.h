@@ -1,7 +1,7 @@
 // The aerodynamic load model `cfd`: the panhead's 2D flow advanced window by window with the
 // bodies' motion (mesh motion of strip+support, bracket and roof) and the inflow of the tunnel
-// model, returning the lift in newtons on strip+support and bracket. The piece the coupling
-// driver iterates (panto/aero/aero_load_model.h, WindowedAeroLoadModel).
+// model, returning the lift in newtons on strip+support and bracket. The windowed model the
+// coupling driver iterates (panto/core/aero.h, WindowedAeroLoadModel).
 #pragma once
 
 #include <limits>
@@ -9,46 +9,77 @@
 #include <string>
 #include <vector>
 
-#include "panto/aero/aero_load_model.h"
+#include "panto/core/aero.h"
+#include "panto/core/load_models.h"
 #include "panto/flow/flow_case.h"
 #include "panto/flow/mesh_motion.h"
 
 namespace panto::flow {
 
+// The keys of `run.aero_model: cfd` (section `coupling`, beside the coupling driver's).
+struct CfdOptions final : LoadModelOptions {
+  // The flow case (a `panto flow` case file with a panhead mesh) whose mesh, numerics,
+  // boundaries and time step (flow.time.dt_s) the coupled flow uses; its inflow, motion and
+  // end time are the run's.
+  std::string flow_case;
+  std::vector<std::string> flow_overrides;  // "key=value" applied to the flow case
+  double warmup_s = 0.02;  // flow alone, bodies fixed, before t = 0 (impulsive start), >= 0
+  int fields_every = 0;    // windows between flow fields in snapshots.h5; 0: none
+
+  std::unique_ptr<LoadModelOptions> Clone() const override {
+    return std::make_unique<CfdOptions>(*this);
+  }
+  void BindKeys(KeySchema& schema) override;
+  bool IsValid(std::string* error) const override;
+};
+
+// The flow case of a coupled run (options.flow_case with options.flow_overrides), checked (a
+// panhead mesh, dual-time BDF2, a flow step no longer than the window) and with its reference
+// state set to the run's inflow at t = 0. Throws panto::Error naming the case and the key.
+FlowCaseOptions CoupledFlowOptions(const CfdOptions& options, const LoadModelContext& context);
+
 class CfdAeroLoads final : public WindowedAeroLoadModel {
  public:
   // The flow of `options` (a panhead mesh and its boundary lists; run.dt_s is the flow's time
-  // step, which each window is cut into), started at t0 as a uniform flow at `inflow`. The
-  // inflow, outflow and far-field states follow each window's inflow. Throws panto::Error for
+  // step, which each window is cut into), started at -warmup_s as a uniform flow at `inflow`.
+  // The inflow, outflow and far-field states follow each window's inflow. Every
+  // `fields_every` windows (0: never) its field goes to the snapshots. Throws panto::Error for
   // a mesh without the panhead's groups or invalid options.
-  CfdAeroLoads(const FlowCaseOptions& options, double t0_s, const InflowState& inflow);
+  CfdAeroLoads(const FlowCaseOptions& options, double warmup_s, const InflowState& inflow,
+               int fields_every = 0);
   // The boundary conditions refer to this object: it stays where it was built.
   CfdAeroLoads(const CfdAeroLoads&) = delete;
   CfdAeroLoads& operator=(const CfdAeroLoads&) = delete;
 
   std::string name() const override { return "cfd"; }
+  // The flow alone over [-warmup_s, 0] with the bodies fixed, past its impulsive start.
+  ModelStatus Start(AeroForces* forces) override;
   // Advances from the accepted state. The first attempt at a window is repeatable bit for bit;
   // a later attempt at the same window (a coupling iteration) starts each flow step's inner
   // iterations from the last attempt's state and measures their tolerance against the first
   // attempt's residual, so it converges to the same tolerance in a fraction of the work (and
   // GMRES stops as soon as that tolerance is within reach).
-  AeroForces Advance(const AeroWindow& window) override;
+  ModelStatus Advance(const AeroWindow& window, AeroForces* forces) override;
   void Accept() override;
+
+  // Lift and drag (N) of strip+support, bracket and panhead after the last Advance.
+  std::map<std::string, double> Outputs() const override;
+  std::vector<float> Field(long windows) const override;
+  void FieldMesh(std::vector<double>* nodes, std::vector<int>* cells) const override;
+  std::map<std::string, double> Parameters() const override;
+  // Cells, flow step, steps, steps not converged, residual evaluations, halved updates,
+  // warm-up: over the whole run, a resumed part included.
+  std::vector<ModelCounter> Counters() const override;
+  std::vector<std::string> Warnings() const override;
+  void Save(Hdf5Writer& h5, const std::string& group) const override;
+  void Restore(const Hdf5Reader& h5, const std::string& group) override;
 
   // Drag and lift in newtons after the last Advance.
   const PanheadForces& forces() const { return forces_; }
   const FlowSolver& solver() const { return *solver_; }
-  // Flow steps taken and those whose inner iterations stopped short, over every Advance.
   long steps() const { return steps_; }
   long steps_not_converged() const { return not_converged_; }
-  // Inner updates halved to keep the flow physical (FlowSolver), counted since this object was
-  // made: a resumed run counts from its resume.
   long halved_updates() const { return halved_updates_; }
-
-  // The accepted flow state, for a checkpoint on disk; restoring it (with the counters) makes
-  // the next Advance continue bit for bit.
-  const FlowSolver::Checkpoint& accepted() const { return accepted_; }
-  void RestoreAccepted(const FlowSolver::Checkpoint& checkpoint, long steps, long not_converged);
 
  private:
   // The window being advanced, read by the boundary conditions at time t.
@@ -56,6 +87,8 @@ class CfdAeroLoads final : public WindowedAeroLoadModel {
   double Fraction(double t) const;
 
   FlowCaseOptions options_;
+  double warmup_s_ = 0;
+  int fields_every_ = 0;
   Mesh mesh_;
   std::unique_ptr<MeshMotion> motion_;
   std::unique_ptr<FlowSolver> solver_;
@@ -68,6 +101,12 @@ class CfdAeroLoads final : public WindowedAeroLoadModel {
   double warm_t0_ = std::numeric_limits<double>::quiet_NaN(), warm_t1_ = warm_t0_;
   PanheadForces forces_;
   long steps_ = 0, not_converged_ = 0, halved_updates_ = 0;
+  // Residual evaluations before this solver was made (a resumed run's earlier part).
+  long evaluations_offset_ = 0;
+  double warmup_wall_s_ = 0;
 };
+
+// Adds `cfd` to `registry`.
+void RegisterCfdLoadModel(LoadModelRegistry& registry);
 
 }  // namespace panto::flow

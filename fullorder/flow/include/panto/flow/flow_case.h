@@ -1,17 +1,9 @@
-// A flow case: the 2D flow solver run alone (`panto flow CASE --out DIR`), from a case file
-// whose keys all live under `flow:`.
-//
-// The run directory holds forces.csv (force per unit span and coefficients on each force group,
-// every step), probes.csv, steps.csv (inner iterations and residual drop per step),
-// summary.json (mean, amplitude, max and min of each coefficient over the statistics window,
-// the lift's frequency and Strouhal number, solver counters), fields_NNNN.vtu with fields.pvd
-// (ParaView), fields.h5 (final conservative fields and mesh), mesh.msh and case.yaml.
+// A flow case: the options of the 2D flow solver run alone (`panto flow CASE`, cases/flow_run.h)
+// or as the `cfd` load model, from a case file whose keys all live under `flow:`.
 #pragma once
 
 #include <string>
 #include <vector>
-
-#include <nlohmann/json.hpp>
 
 #include "panto/core/case_file.h"
 #include "panto/core/keys.h"
@@ -117,19 +109,5 @@ std::string FlowCaseReferenceMarkdown();
 std::vector<BoundaryCondition> MakeBoundaryConditions(const FlowCaseOptions& options,
                                                       const Mesh& mesh,
                                                       const TunnelFlow* tunnel = nullptr);
-
-struct FlowRunResult {
-  nlohmann::json summary;
-  bool ok = true;  // false: a step failed (non-physical state); the summary says where
-};
-
-// Meshes, runs and writes the run directory `out_dir`. `tunnel` is the inflow of a case with
-// flow.inflow.source: tunnel (required then). Throws panto::Error on bad input (before
-// anything is written).
-FlowRunResult RunFlowCase(const FlowCase& c, const std::string& out_dir, bool progress,
-                          const TunnelFlow* tunnel = nullptr);
-
-// Frequency (Hz) of a signal from its upward crossings of its mean, 0 if fewer than three.
-double CrossingFrequency(const std::vector<double>& t, const std::vector<double>& x);
 
 }  // namespace panto::flow

@@ -64,7 +64,7 @@ struct TimeOptions {
   double krylov_tolerance = 0.1;  // Newton-Krylov: linear residual drop per Newton step (or
                                   // less, when half of it reaches the inner tolerance)
   double cfl = 0.8;               // explicit Runge-Kutta: limit on the acoustic CFL number
-  int threads = 0;                // OpenMP threads, 0 = all available
+  int threads = 0;                // OpenMP threads, 0 = ResolveThreads (panto/core/threads.h)
 };
 
 struct FlowOptions {
@@ -194,6 +194,11 @@ class FlowSolver {
   void LuSgsSweep(const Eigen::Matrix4Xd& rhs, Eigen::Matrix4Xd& du);
   // Sets du_ from residual_ = F(u_); GMRES stops at a drop of linear_tolerance.
   void NewtonKrylovUpdate(double t_new, double linear_tolerance);
+  // GMRES's Givens rotations on Hessenberg column j; true when the least-squares residual is
+  // at most `residual_target` (or the column is singular): the Krylov space is then complete.
+  bool GivensRotateColumn(int j, double residual_target);
+  // du_ += Z y for the first j Krylov vectors (H y = g), and u_ back to the step's base state.
+  void KrylovCorrection(int j);
   void ComputePrimitives(const Eigen::Matrix4Xd& u);
   // Sets the incoming characteristic of relaxed boundaries from the current state, or relaxes
   // it over a completed step of dt (false if no boundary is relaxed).
@@ -207,6 +212,13 @@ class FlowSolver {
   void ComputeSpectralRadii();
   void Evaluate(const Eigen::Matrix4Xd& u, double t, Eigen::Matrix4Xd& r);
   StepReport StepDualTime(double dt);
+  // The pieces of a dual-time step: the BDF2 weights and grid fluxes, the inner iterations'
+  // start (returns the reference norm of the inner tolerance, 0 = the first residual's), one
+  // inner update with its halvings (false: no physical state found), the step's bookkeeping.
+  void BeginDualTimeStep(double dt);
+  double InitialGuess(double dt, double t_new);
+  bool ApplyInnerUpdate(StepReport* report);
+  void FinishDualTimeStep(double dt, double t_new);
   const WarmStart* warm_ = nullptr;  // during Step(dt, nodes, warm) only
   StepReport StepRk3(double dt);
   double UnsteadyNorm(const Eigen::Matrix4Xd& r) const;
@@ -228,8 +240,8 @@ class FlowSolver {
   bool freeze_limiter_ = false;  // Evaluate keeps limiter_ (Krylov difference quotients)
   std::vector<Eigen::Matrix4Xd> krylov_v_, krylov_z_;
   Eigen::Matrix4Xd krylov_weight_, stage_rhs_, u_base_, residual_base_;
-  Eigen::MatrixXd h_;                  // GMRES's Hessenberg matrix, rotated to triangular
-  Eigen::VectorXd g_, cs_, sn_, y_;    // its right-hand side, rotations and solution
+  Eigen::MatrixXd h_;                           // GMRES's Hessenberg matrix, rotated to triangular
+  Eigen::VectorXd g_, cs_, sn_, y_;             // its right-hand side, rotations and solution
   Eigen::Matrix4Xd base_flux_x_, base_flux_y_;  // per cell: Euler flux of u_ along x and y
 
   // Workspace, allocated once.

@@ -9,15 +9,11 @@
 #include <string>
 
 #include <vector>
+
+#include "panto/core/aero.h"
 #include "panto/core/interpolation.h"
 
 namespace panto {
-
-struct RoofMotion {
-  double z_m = 0.0;     // vertical displacement, up
-  double w_mps = 0.0;   // vertical velocity
-  double a_mps2 = 0.0;  // vertical acceleration (a model whose base is rigid needs it)
-};
 
 class BaseExcitation {
  public:

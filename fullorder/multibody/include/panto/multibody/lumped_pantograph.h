@@ -17,9 +17,8 @@
 #include <string>
 #include <vector>
 
-#include "panto/aero/aero_load_model.h"
+#include "panto/core/aero.h"
 #include "panto/core/keys.h"
-#include "panto/multibody/base_excitation.h"
 #include "panto/multibody/pantograph.h"
 #include "panto/multibody/pantograph_options.h"
 

@@ -6,9 +6,7 @@
 #include <string>
 #include <vector>
 
-#include "panto/aero/aero_load_model.h"
-#include "panto/multibody/base_excitation.h"
-#include "panto/tunnel/tunnel_flow.h"
+#include "panto/core/aero.h"
 
 namespace panto {
 

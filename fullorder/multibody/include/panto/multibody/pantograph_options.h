@@ -5,7 +5,7 @@
 #include <string>
 #include <vector>
 
-#include "panto/aero/aero_load_model.h"
+#include "panto/core/aero.h"
 #include "panto/core/keys.h"
 
 namespace panto {

@@ -8,18 +8,10 @@
 #include <string>
 #include <vector>
 
+#include "panto/core/aero.h"
 #include "panto/core/keys.h"
 
 namespace panto {
-
-// The flow state at the pantograph, in the train's frame.
-struct InflowState {
-  double u_rel_mps = 0.0;   // air speed relative to the train, positive from nose to tail
-  double p_pa = 101325.0;   // static pressure
-  double rho_kgm3 = 1.225;  // density
-
-  double DynamicPressure() const { return 0.5 * rho_kgm3 * u_rel_mps * u_rel_mps; }
-};
 
 // The ambient air (eq. 9 closes it: rho = p / (R T)).
 struct AirOptions {

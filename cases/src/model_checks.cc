@@ -1,4 +1,4 @@
-#include "panto/coupling/model_checks.h"
+#include "panto/cases/model_checks.h"
 
 #include <algorithm>
 #include <cmath>
@@ -26,12 +26,10 @@ PassageSummary QuietPassage(const PantographOptions& pantograph, const Catenary*
   options.integrator.rel_tol = 1e-10;
   options.integrator.abs_tol = 1e-12;
   const LumpedPantograph p(pantograph);
-  const auto aero = MakeAeroLoadModel(
-      AeroModelKind::kNone, AeroOptions{}, 0.0, options.duration_s, options.start_position_m,
-      options.start_position_m + options.speed_mps * options.duration_s);
+  const NoAeroLoads aero;
   const FixedBase base;
   const OpenAirFlow inflow(AirOptions{}, options.speed_mps);
-  return SimulatePassage({&p, catenary, aero.get(), &base, &inflow}, options, series);
+  return SimulatePassage({&p, catenary, &aero, &base, &inflow}, options, series);
 }
 
 }  // namespace

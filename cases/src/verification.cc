@@ -1,16 +1,16 @@
-#include "panto/coupling/verification.h"
+#include "panto/cases/verification.h"
 
 #include <cmath>
 #include <cstdio>
 #include <filesystem>
 #include <numbers>
 
+#include "panto/cases/model_checks.h"
+#include "panto/cases/run.h"
 #include "panto/core/case_file.h"
 #include "panto/core/error.h"
 #include "panto/core/io.h"
 #include "panto/coupling/acceleration.h"
-#include "panto/coupling/model_checks.h"
-#include "panto/coupling/run.h"
 #include "panto/flow/flow_solver.h"
 #include "panto/flow/gmsh_mesh.h"
 #include "panto/flow/mesh_motion.h"
@@ -44,8 +44,8 @@ class MassPartition final : public CoupledPartition {
     current_ = accepted_;
   }
   Eigen::VectorXd AcceptedOutput() const override { return accepted_.head<1>(); }
-  Eigen::VectorXd Advance(double t0, double t1, const Eigen::VectorXd& in0,
-                          const Eigen::VectorXd& in1) override {
+  ModelStatus Advance(double t0, double t1, const Eigen::VectorXd& in0, const Eigen::VectorXd& in1,
+                      Eigen::VectorXd* output) override {
     constexpr int kSubsteps = 64;
     const double h = (t1 - t0) / kSubsteps;
     auto f = [&](const Eigen::Vector2d& y, double s) {
@@ -61,7 +61,8 @@ class MassPartition final : public CoupledPartition {
       y += h / 6 * (a + 2 * b + 2 * c + d);
     }
     current_ = y;
-    return current_.head<1>();
+    *output = current_.head<1>();
+    return ModelStatus::Success();
   }
   void Accept() override { accepted_ = current_; }
   double u() const { return accepted_(0); }
@@ -133,8 +134,9 @@ CheckResult CoupledPanheadOrder() {
   for (double w : {4e-4, 2e-4, 1e-4}) {
     const RunResult r =
         RunCase(LoadCase(CoupledVerificationCase(), LowSpeedCoupledOverrides(0.2, w, true)), "");
-    PANTO_CHECK(r.passage.ok(), "coupled panhead with windows of ", w, " s: ", r.passage.message);
-    PANTO_CHECK(r.summary["coupling"]["windows_at_cap"].get<long>() == 0,
+    PANTO_CHECK(r.summary.ok(), "coupled panhead with windows of ", w,
+                " s: ", r.summary.outcome.failure);
+    PANTO_CHECK(r.summary.windowed && r.summary.windowed->run.coupling.windows_at_cap == 0,
                 "coupled panhead with windows of ", w, " s: windows at the iteration cap");
     runs.push_back(r.series);
   }
@@ -446,6 +448,20 @@ const std::vector<VerificationCheck>& VerificationChecks() {
        CoupledPanheadOrder},
   };
   return checks;
+}
+
+nlohmann::json VerificationJson(const std::vector<CheckResult>& results) {
+  nlohmann::json all = nlohmann::json::array();
+  for (const CheckResult& r : results)
+    all.push_back({{"name", r.name},
+                   {"measured", r.measured},
+                   {"expected", r.expected},
+                   {"tolerance", r.tolerance},
+                   {"comparison", r.comparison},
+                   {"unit", r.unit},
+                   {"detail", r.detail},
+                   {"pass", r.pass}});
+  return all;
 }
 
 CheckResult RunVerificationCheck(const VerificationCheck& check) {

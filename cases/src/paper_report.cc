@@ -1,4 +1,4 @@
-#include "panto/coupling/paper_report.h"
+#include "panto/cases/paper_report.h"
 
 #include <algorithm>
 #include <array>

@@ -8,6 +8,8 @@
 #include <string>
 #include <vector>
 
+#include <nlohmann/json.hpp>
+
 #include "panto/coupling/coupling_driver.h"
 
 namespace panto {
@@ -32,6 +34,8 @@ struct VerificationCheck {
 const std::vector<VerificationCheck>& VerificationChecks();
 // Runs one check and judges it. Throws panto::Error if the check could not run.
 CheckResult RunVerificationCheck(const VerificationCheck& check);
+// verify.json: the results in order, each with every field above.
+nlohmann::json VerificationJson(const std::vector<CheckResult>& results);
 
 // The largest error of u1 over t in (0, 1] against u1 = (cos 2 pi t + cos 6 pi t) / 2 for two
 // unit masses in a chain of springs 4 pi^2, 16 pi^2, 4 pi^2 (u1(0) = 1, u2(0) = 0, at rest),

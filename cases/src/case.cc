@@ -1,10 +1,8 @@
-#include "panto/coupling/case.h"
+#include "panto/cases/case.h"
 
-#include "panto/flow/flow_case.h"
-
-#include <filesystem>
-
+#include "panto/cases/load_models.h"
 #include "panto/core/error.h"
+#include "panto/flow/flow_case.h"
 
 namespace panto {
 
@@ -27,10 +25,11 @@ void BindRunKeys(KeySchema& schema, RunOptions* o) {
               "sampling interval of timeseries.csv, statistics and spectra");
   schema.Real("run.stats_skip_m", &o->stats_skip_m, "m", Range::NonNegative(),
               "leading stretch left out of statistics and spectra (start-up transient)");
-  schema.Choice(
-      "run.aero_model", &o->aero_model, AeroModelNames(),
-      "aerodynamic loads: none, prescribed (from aero.prescribed_file), quasi_steady, cfd "
-      "(the panhead's flow, coupled window by window: the coupling section)");
+  std::string models;
+  for (const auto& e : LoadModels().entries())
+    models += (models.empty() ? "" : "; ") + e.name + ": " + e.doc;
+  schema.Choice("run.aero_model", &o->aero_model, LoadModels().Names(),
+                "aerodynamic loads (" + models + ")");
   schema.Choice("run.inflow", &o->inflow, InflowNames(),
                 "air at the pantograph: open_air (still air met at train speed) or tunnel (the "
                 "1D train-tunnel flow of the tunnel and train sections)");
@@ -46,8 +45,8 @@ void BindRunKeys(KeySchema& schema, RunOptions* o) {
 
 void BindCouplingKeys(KeySchema& schema, CouplingCaseOptions* o) {
   schema.Section("coupling",
-                 "The full-order coupling of run.aero_model = cfd: the panhead's flow and the "
-                 "pantograph advanced together window by window.");
+                 "The coupling of a windowed aerodynamic model (run.aero_model = cfd) with the "
+                 "pantograph, advanced together window by window; and the cfd model's flow.");
   schema.Choice("coupling.mode", &o->driver.mode, CouplingModeNames(),
                 "tight (iterate each window to the tolerance) or loose (one pass, lagged forces)");
   schema.Real("coupling.window_s", &o->driver.window_s, "s", Range::Positive(),
@@ -68,17 +67,8 @@ void BindCouplingKeys(KeySchema& schema, CouplingCaseOptions* o) {
                  "iqn_ils: earlier windows whose columns are reused");
   schema.Real("coupling.filter", &o->driver.acceleration.filter, "", Range::ClosedOpen(0.0, 1.0),
               "iqn_ils: columns whose independent part is below this fraction are dropped");
-  schema.Path("coupling.flow_case", &o->flow_case,
-              "flow case (panto flow file with a panhead mesh): mesh, numerics, boundaries and "
-              "flow step of the coupled flow");
-  schema.StringList("coupling.flow_overrides", &o->flow_overrides,
-                    "key=value overrides applied to the flow case (as panto flow --set)");
-  schema.Real("coupling.warmup_s", &o->warmup_s, "s", Range::NonNegative(),
-              "flow alone with the bodies fixed before t = 0, past the impulsive start");
   schema.Integer("coupling.checkpoint_every", &o->checkpoint_every, Range::AtLeast(0),
                  "windows between checkpoints in checkpoint.h5 (0: none)");
-  schema.Integer("coupling.fields_every", &o->fields_every, Range::AtLeast(0),
-                 "windows between flow fields stored in snapshots.h5 (0: none)");
 }
 
 void BindOutputKeys(KeySchema& schema, OutputOptions* o) {
@@ -92,6 +82,12 @@ void BindOutputKeys(KeySchema& schema, OutputOptions* o) {
 }
 }  // namespace
 
+CaseOptions::CaseOptions() : aero_models(LoadModels()) {}
+
+bool CaseOptions::windowed() const {
+  return LoadModels().Get(run.aero_model, "run.aero_model").windowed();
+}
+
 void BindKeys(KeySchema& schema, CaseOptions* o) {
   BindRunKeys(schema, &o->run);
   BindKeys(schema, &o->air);
@@ -99,14 +95,17 @@ void BindKeys(KeySchema& schema, CaseOptions* o) {
   BindKeys(schema, &o->pantograph);
   BindKeys(schema, &o->catenary);
   BindKeys(schema, &o->carbody);
-  BindKeys(schema, &o->aero);
+  schema.Section("aero",
+                 "Parameters of the aerodynamic load models (run.aero_model chooses the model).");
   BindCouplingKeys(schema, &o->coupling);
+  o->aero_models.BindKeys(schema);  // each model's keys, under aero and coupling
   BindOutputKeys(schema, &o->output);
 }
 
 bool CaseOptions::IsValid(std::string* error) const {
   if (!pantograph.IsValid(error) || !catenary.IsValid(error) || !carbody.IsValid(error))
     return false;
+  if (!aero_model_options().IsValid(error)) return false;
   if (run.inflow == InflowKind::kTunnel && !CheckTrainTunnel(tunnel, train, run.distance_m, error))
     return false;
   if (run.output_dt_s > run.duration_s() / 4) {
@@ -115,12 +114,8 @@ bool CaseOptions::IsValid(std::string* error) const {
              " s)";
     return false;
   }
-  if (run.aero_model == AeroModelKind::kCfd) {
+  if (windowed()) {
     if (!coupling.driver.IsValid(error)) return false;
-    if (coupling.flow_case.empty()) {
-      *error = "coupling.flow_case is empty: run.aero_model = cfd needs a flow case";
-      return false;
-    }
     if (coupling.driver.window_s > run.duration_s()) {
       *error = "coupling.window_s = " + FormatReal(coupling.driver.window_s) +
                ": longer than the run (" + FormatReal(run.duration_s()) + " s)";
@@ -136,18 +131,26 @@ bool CaseOptions::IsValid(std::string* error) const {
 }
 
 Case LoadCase(const std::string& path, const std::vector<std::string>& overrides) {
-  Case c;
-  KeySchema schema;
-  BindKeys(schema, &c.options);
-  CaseFile file = path.empty() ? CaseFile::FromText(
-                                     ReadDataFile(std::string("cases/") + kDefaultCase + ".yaml"),
-                                     std::string("data/cases/") + kDefaultCase + ".yaml (built in)",
-                                     std::filesystem::current_path().string(), schema)
-                               : CaseFile::Load(path, schema);
-  static_cast<LoadedCaseFile&>(c) = ApplyAndValidate(file, schema, overrides, c.options);
-  if (path.empty()) c.name = kDefaultCase;
-  if (!c.options.run.name.empty()) c.name = c.options.run.name;
+  const std::string default_text =
+      path.empty() ? ReadDataFile(std::string("cases/") + kDefaultCase + ".yaml") : "";
+  Case c = LoadCaseOf<Case>(path, overrides, default_text,
+                            std::string("data/cases/") + kDefaultCase + ".yaml (built in)");
+  if (path.empty() && c.options.run.name.empty()) c.name = kDefaultCase;
   return c;
+}
+
+std::vector<KeyInfo> CaseKeys() {
+  CaseOptions defaults;
+  KeySchema schema;
+  BindKeys(schema, &defaults);
+  return schema.Keys();
+}
+
+std::vector<KeyInfo> FlowCaseKeys() {
+  flow::FlowCaseOptions defaults;
+  KeySchema schema;
+  BindKeys(schema, &defaults);
+  return schema.Keys();
 }
 
 std::string CaseReferenceMarkdown() {

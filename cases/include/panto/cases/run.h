@@ -1,0 +1,50 @@
+// `panto run`: a case from its options to its run directory.
+//
+// Run directory (docs/file_formats.md): summary.json, timeseries.csv, psd.csv, phase.csv and
+// PNG figures with their gnuplot scripts; with a windowed aerodynamic model also snapshots.h5
+// and, while it runs, checkpoint.h5. Each file is written under a temporary name and renamed;
+// summary.json is written last, and any old one is removed first, so a directory with a
+// summary.json holds one whole run.
+#pragma once
+
+#include <string>
+#include <vector>
+
+#include "panto/cases/case.h"
+#include "panto/cases/summary.h"
+#include "panto/core/snapshots.h"
+#include "panto/coupling/passage.h"
+
+namespace panto {
+
+struct RunResult {
+  RunSummary summary;
+  PassageSeries series;
+};
+
+// Builds the models of `c`, integrates the passage and, if `out_dir` is not empty, writes the
+// run directory. Throws panto::Error for bad input found while building the models (a missing
+// or short CSV file, a flow case without a panhead mesh); a numerical failure is returned in
+// result.summary.outcome (and summary.json says "status": "failed"). With a windowed model
+// (aero_model cfd) the run also writes snapshots.h5 and checkpoints, and `resume` continues
+// from out_dir/checkpoint.h5.
+RunResult RunCase(const Case& c, const std::string& out_dir, bool progress = false,
+                  bool resume = false);
+
+// The statistics of every signal, the EN 50367 check and the integrator's counters of a
+// passage of `c`.
+RunSummary SummarizePassage(const Case& c, const PassageSeries& series,
+                            const PassageSummary& passage);
+
+// The first sample that counts for statistics and spectra (run.stats_skip_m).
+size_t FirstStatisticsSample(const Case& c, const PassageSeries& series);
+
+// The case file, its source and overrides a checkpoint was written for (for `--resume`).
+struct CheckpointCase {
+  std::string source, text;
+  std::vector<std::string> overrides;
+  double time_s = 0;
+};
+CheckpointCase ReadCheckpointCase(const std::string& dir);
+
+}  // namespace panto

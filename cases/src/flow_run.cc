@@ -1,0 +1,408 @@
+#include "panto/cases/flow_run.h"
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <cstdio>
+#include <filesystem>
+#include <memory>
+#include <numbers>
+
+#include "panto/cases/summary_json.h"
+#include "panto/core/error.h"
+#include "panto/core/io.h"
+#include "panto/core/progress.h"
+#include "panto/core/spectrum.h"
+#include "panto/core/statistics.h"
+#include "panto/flow/flow_output.h"
+#include "panto/flow/mesh_motion.h"
+#include "panto/flow/panhead.h"
+
+namespace fs = std::filesystem;
+
+namespace panto {
+
+using namespace flow;
+
+namespace {
+
+// Everything a flow run needs, built (and so checked) before the run directory is touched.
+struct FlowSetup {
+  MeshData mesh_data;
+  std::unique_ptr<FlowSolver> solver;
+  FlowOptions options;
+  // The panhead: forces in newtons, and a body in prescribed plunge on a moving mesh.
+  bool panhead = false;
+  int plunge = -1;  // the plunging body, or -1
+  double amplitude = 0, omega = 0;
+  std::unique_ptr<MeshMotion> motion;
+  std::vector<std::string> groups;  // force groups
+  std::vector<Vec2> probes;
+  std::vector<int> probe_cells;
+  Vec2 drag_dir, lift_dir;
+  double q_ref = 0;  // dynamic pressure times reference length: coefficients per unit span
+};
+
+FlowSetup SetUp(const FlowCase& c, const TunnelFlow* tunnel) {
+  const FlowCaseOptions& o = c.options;
+  FlowSetup s;
+  std::vector<PeriodicPair> periodic;
+  for (size_t k = 0; k + 1 < o.boundary.periodic.size(); k += 2)
+    periodic.push_back({o.boundary.periodic[k], o.boundary.periodic[k + 1]});
+  s.mesh_data = MakeMeshData(o.mesh);
+  const Mesh mesh = Mesh::Build(s.mesh_data, periodic);
+  s.options = o.flow;
+  s.options.reference = o.Reference();
+  std::vector<BoundaryCondition> bcs = MakeBoundaryConditions(o, mesh, tunnel);
+  s.panhead = HasPanheadGroups(mesh);
+  s.plunge = FindPanheadBody(o.motion.plunge_body);
+  s.amplitude = o.motion.amplitude_m;
+  s.omega = 2 * std::numbers::pi * o.motion.frequency_hz;
+  if (s.plunge >= 0) {
+    PANTO_CHECK(s.panhead, "flow.motion.plunge_body: the mesh (" + mesh.source() +
+                               ") has no panhead groups (strip_front, strip_rear, bracket, roof)");
+    s.motion = std::make_unique<MeshMotion>(mesh, PanheadMovingBodies(o.motion.rigid_radius_m));
+    std::vector<double> dz(kNumPanheadBodies, 0.0);
+    for (double sign : {1.0, -1.0}) {  // both extremes, before anything is written
+      dz[s.plunge] = sign * s.amplitude;
+      s.motion->NodesAt(dz);
+    }
+    const double amplitude = s.amplitude, omega = s.omega;
+    for (BoundaryCondition& bc : bcs)
+      for (const std::string& g : PanheadBodyGroups(s.plunge))
+        if (bc.group == g)
+          bc.wall_velocity = [amplitude, omega](double t) {
+            return Vec2(0.0, amplitude * omega * std::cos(omega * t));
+          };
+  }
+  s.solver = std::make_unique<FlowSolver>(mesh, s.options, std::move(bcs));
+
+  s.groups = o.run.force_groups;
+  if (s.groups.empty())
+    for (const auto& g : o.boundary.wall) s.groups.push_back(g);
+  for (const auto& g : s.groups)
+    PANTO_CHECK(mesh.FindGroup(g) >= 0,
+                "flow.output.force_groups: the mesh has no boundary group '" + g + "'");
+  for (size_t k = 0; k + 1 < o.run.probes_m.size(); k += 2) {
+    s.probes.emplace_back(o.run.probes_m[k], o.run.probes_m[k + 1]);
+    s.probe_cells.push_back(mesh.FindCell(s.probes.back()));
+    PANTO_CHECK(s.probe_cells.back() >= 0, "flow.output.probes_m: probe " + std::to_string(k / 2) +
+                                               " at (" + FormatReal(s.probes.back().x()) + ", " +
+                                               FormatReal(s.probes.back().y()) +
+                                               ") m is outside the mesh");
+  }
+  const ReferenceOptions& ref = s.options.reference;
+  const double angle = o.freestream.angle_deg * std::numbers::pi / 180;
+  s.drag_dir = Vec2(std::cos(angle), std::sin(angle));
+  s.lift_dir = Vec2(-std::sin(angle), std::cos(angle));
+  s.q_ref = 0.5 * ref.density_kg_m3 * ref.velocity_mps * ref.velocity_mps * ref.length_m;
+  State w_inf(ref.density_kg_m3, o.freestream.velocity_mps * s.drag_dir.x(),
+              o.freestream.velocity_mps * s.drag_dir.y(), o.freestream.pressure_pa);
+  if (tunnel) {
+    const InflowState i = tunnel->InflowAt(o.inflow.time_offset_s);
+    w_inf = State(i.rho_kgm3, i.u_rel_mps * s.drag_dir.x(), i.u_rel_mps * s.drag_dir.y(), i.p_pa);
+  }
+  s.solver->Initialize([w_inf](const Vec2&, double) { return w_inf; });
+  return s;
+}
+
+// The signals recorded after every step.
+struct FlowRecord {
+  std::vector<double> time;
+  // Per force group: pressure fx, fy, viscous fx, fy (N/m), cd, cl.
+  std::vector<std::vector<double>> force_cols;
+  // Panhead: drag and lift (N) of strip_support, bracket, panhead.
+  std::vector<std::vector<double>> panhead_cols;
+  std::vector<std::vector<double>> plunge_cols;  // z, w of the plunging body
+  std::vector<std::vector<double>> inflow_cols;  // u_rel, p, rho of the tunnel flow
+  std::vector<std::vector<double>> probe_cols;   // p, u, v per probe
+};
+
+void Record(FlowSetup& s, const FlowCaseOptions& o, const TunnelFlow* tunnel, FlowRecord* r) {
+  const FlowSolver& solver = *s.solver;
+  r->time.push_back(solver.time());
+  for (size_t g = 0; g < s.groups.size(); ++g) {
+    const GroupForce f = solver.Force(s.groups[g]);
+    const Vec2 total = f.total();
+    const double values[6] = {f.pressure.x(),
+                              f.pressure.y(),
+                              f.viscous.x(),
+                              f.viscous.y(),
+                              total.dot(s.drag_dir) / s.q_ref,
+                              total.dot(s.lift_dir) / s.q_ref};
+    for (int k = 0; k < 6; ++k) r->force_cols[6 * g + k].push_back(values[k]);
+  }
+  if (s.panhead) {
+    const PanheadForces f = PanheadForcesOf(solver, o.mesh.panhead.geometry);
+    const Vec2 parts[3] = {f.strip_support, f.bracket, f.panhead()};
+    for (int k = 0; k < 3; ++k) {
+      r->panhead_cols[2 * k].push_back(parts[k].dot(s.drag_dir));
+      r->panhead_cols[2 * k + 1].push_back(parts[k].y());
+    }
+  }
+  if (s.plunge >= 0) {
+    r->plunge_cols[0].push_back(s.amplitude * std::sin(s.omega * solver.time()));
+    r->plunge_cols[1].push_back(s.amplitude * s.omega * std::cos(s.omega * solver.time()));
+  }
+  if (tunnel) {
+    const InflowState i = tunnel->InflowAt(o.inflow.time_offset_s + solver.time());
+    r->inflow_cols[0].push_back(i.u_rel_mps);
+    r->inflow_cols[1].push_back(i.p_pa);
+    r->inflow_cols[2].push_back(i.rho_kgm3);
+  }
+  for (size_t p = 0; p < s.probes.size(); ++p) {
+    if (s.motion) s.probe_cells[p] = solver.mesh().FindCell(s.probes[p]);  // the mesh moves
+    if (s.probe_cells[p] < 0) {
+      for (int k = 0; k < 3; ++k) r->probe_cols[3 * p + k].push_back(std::nan(""));
+      continue;
+    }
+    const State w = solver.PrimitiveAt(s.probe_cells[p], s.probes[p]);
+    r->probe_cols[3 * p].push_back(w[3]);
+    r->probe_cols[3 * p + 1].push_back(w[1]);
+    r->probe_cols[3 * p + 2].push_back(w[2]);
+  }
+}
+
+// Each step's inner iterations and residual drop (steps.csv) and their totals.
+struct StepLog {
+  std::vector<double> t, inner, krylov, drop, converged;
+  int unconverged = 0, max_inner = 0, halved_updates = 0;
+  long total_inner = 0;
+  std::string failure;
+};
+
+const char* const kPartNames[3] = {"strip_support", "bracket", "panhead"};
+
+void WriteFlowTables(const std::string& out_dir, const FlowSetup& s, const FlowRecord& r,
+                     const StepLog& steps) {
+  Table forces;
+  forces.Add("time_s", r.time);
+  const char* names[6] = {"_fx_pressure_n_per_m",
+                          "_fy_pressure_n_per_m",
+                          "_fx_viscous_n_per_m",
+                          "_fy_viscous_n_per_m",
+                          "_cd",
+                          "_cl"};
+  for (size_t g = 0; g < s.groups.size(); ++g)
+    for (int k = 0; k < 6; ++k) forces.Add(s.groups[g] + names[k], r.force_cols[6 * g + k]);
+  for (int k = 0; k < (s.panhead ? 3 : 0); ++k) {
+    forces.Add(std::string("drag_") + kPartNames[k] + "_n", r.panhead_cols[2 * k]);
+    forces.Add(std::string("lift_") + kPartNames[k] + "_n", r.panhead_cols[2 * k + 1]);
+  }
+  if (s.plunge >= 0) {
+    forces.Add("plunge_z_m", r.plunge_cols[0]);
+    forces.Add("plunge_w_mps", r.plunge_cols[1]);
+  }
+  if (!r.inflow_cols.empty()) {
+    forces.Add("inflow_u_rel_mps", r.inflow_cols[0]);
+    forces.Add("inflow_p_pa", r.inflow_cols[1]);
+    forces.Add("inflow_rho_kgm3", r.inflow_cols[2]);
+  }
+  WriteCsvAtomic((fs::path(out_dir) / "forces.csv").string(), forces);
+  if (!s.probes.empty()) {
+    Table probe_table;
+    probe_table.Add("time_s", r.time);
+    for (size_t p = 0; p < s.probes.size(); ++p) {
+      const std::string n = "probe" + std::to_string(p);
+      probe_table.Add(n + "_p_pa", r.probe_cols[3 * p]);
+      probe_table.Add(n + "_u_mps", r.probe_cols[3 * p + 1]);
+      probe_table.Add(n + "_v_mps", r.probe_cols[3 * p + 2]);
+    }
+    WriteCsvAtomic((fs::path(out_dir) / "probes.csv").string(), probe_table);
+  }
+  Table table;
+  table.Add("time_s", steps.t);
+  table.Add("inner_iterations", steps.inner);
+  table.Add("krylov_iterations", steps.krylov);
+  table.Add("residual_drop", steps.drop);
+  table.Add("converged", steps.converged);
+  WriteCsvAtomic((fs::path(out_dir) / "steps.csv").string(), table);
+}
+
+// Steps the flow to its end time, recording every step and writing the VTU snapshots.
+StepLog Integrate(const FlowCase& c, FlowSetup& s, const TunnelFlow* tunnel,
+                  const std::string& out_dir, bool progress, FlowRecord* record) {
+  const FlowCaseOptions& o = c.options;
+  FlowSolver& solver = *s.solver;
+  std::vector<std::pair<double, std::string>> snapshots;
+  auto snapshot = [&] {
+    char name[64];
+    std::snprintf(name, sizeof name, "fields_%04zu.vtu", snapshots.size());
+    WriteVtu((fs::path(out_dir) / name).string(), solver);
+    snapshots.emplace_back(solver.time(), name);
+  };
+  Record(s, o, tunnel, record);
+  if (o.run.fields_every_s > 0) snapshot();
+  Progress bar("panto flow " + c.name, o.run.end_time_s, progress ? 2.0 : 1e300);
+  StepLog log;
+  std::vector<double> dz(kNumPanheadBodies, 0.0);
+  double next_snapshot = o.run.fields_every_s;
+  const double end = o.run.end_time_s;
+  while (solver.time() < end - 1e-9 * o.run.dt_s) {
+    double dt = o.run.dt_s;
+    if (s.options.time.scheme == TimeScheme::kExplicitRk3)
+      dt = std::min(dt, solver.StableTimeStep(s.options.time.cfl));
+    // Land exactly on the end time, without leaving a sliver of a step (nor splitting the last
+    // step when the sum of the steps falls short of the end by round-off).
+    if (solver.time() + 1.5 * dt > end && solver.time() + dt < end - 1e-9 * o.run.dt_s)
+      dt = 0.5 * (end - solver.time());
+    dt = std::min(dt, end - solver.time());
+    StepReport r;
+    if (s.motion) {
+      dz[s.plunge] = s.amplitude * std::sin(s.omega * (solver.time() + dt));
+      r = solver.Step(dt, s.motion->NodesAt(dz, solver.threads()));
+    } else {
+      r = solver.Step(dt);
+    }
+    if (r.failed) {
+      log.failure = r.message;
+      break;
+    }
+    log.t.push_back(r.time_s);
+    log.inner.push_back(r.inner_iterations);
+    log.krylov.push_back(r.krylov_iterations);
+    log.drop.push_back(r.residual_drop);
+    log.converged.push_back(r.converged ? 1 : 0);
+    log.unconverged += r.converged ? 0 : 1;
+    log.halved_updates += r.halved_updates;
+    log.total_inner += r.inner_iterations;
+    log.max_inner = std::max(log.max_inner, r.inner_iterations);
+    Record(s, o, tunnel, record);
+    if (o.run.fields_every_s > 0 && solver.time() >= next_snapshot - 1e-9 * dt) {
+      snapshot();
+      next_snapshot += o.run.fields_every_s;
+    }
+    char detail[128];
+    std::snprintf(detail, sizeof detail, "t = %.4g s, inner %d", solver.time(), r.inner_iterations);
+    bar.Update(solver.time(), detail);
+  }
+  bar.Finish();
+  if (o.run.fields_every_s <= 0 || snapshots.back().first < solver.time()) snapshot();
+  WritePvd((fs::path(out_dir) / "fields.pvd").string(), snapshots);
+  WriteFieldsHdf5((fs::path(out_dir) / "fields.h5").string(), solver);
+  return log;
+}
+
+ForceStatistics ForceStatisticsOf(const std::vector<double>& x) {
+  return {ComputeStatistics(x), BatchMeansStandardError(x)};
+}
+
+// The statistics of every recorded signal over the statistics window.
+void SummarizeSignals(const FlowCaseOptions& o, const FlowSetup& s, const FlowRecord& rec,
+                      FlowRunSummary* j) {
+  const ReferenceOptions& ref = s.options.reference;
+  const std::vector<double>& time = rec.time;
+  size_t first = 0;
+  while (first + 1 < time.size() && time[first] < o.run.statistics_start_s) ++first;
+  auto window = [&](const std::vector<double>& x) {
+    return std::vector<double>(x.begin() + static_cast<long>(first), x.end());
+  };
+  const std::vector<double> window_t = window(time);
+  for (size_t g = 0; g < s.groups.size(); ++g) {
+    const std::vector<double> cl = window(rec.force_cols[6 * g + 5]);
+    const double f = CrossingFrequency(window_t, cl);
+    j->groups.push_back({s.groups[g], ForceStatisticsOf(window(rec.force_cols[6 * g + 4])),
+                         ForceStatisticsOf(cl), f, f * ref.length_m / ref.velocity_mps});
+  }
+  if (!s.panhead) return;
+  j->panhead = true;
+  j->strip_span_m = o.mesh.panhead.geometry.strip_span_m;
+  j->bracket_span_m = o.mesh.panhead.geometry.bracket_span_m;
+  for (int k = 0; k < 3; ++k) {
+    const std::vector<double> lift = window(rec.panhead_cols[2 * k + 1]);
+    j->parts.push_back({kPartNames[k], ForceStatisticsOf(lift),
+                        ForceStatisticsOf(window(rec.panhead_cols[2 * k])),
+                        DominantFrequency(window_t, lift)});
+  }
+  if (s.plunge < 0) return;
+  PlungeSummary p{o.motion.plunge_body, s.amplitude, o.motion.frequency_hz, {}, {}};
+  // Aerodynamic damping of the plunge: c = -mean(F w) / mean(w^2), > 0 when the air takes
+  // energy out of the motion. (The roof's force is not a panhead force: its plunge reports
+  // the motion only.)
+  if (s.plunge == kStripSupportBody || s.plunge == kBracketBody) {
+    const std::vector<double> lift = window(rec.panhead_cols[2 * s.plunge + 1]);
+    const std::vector<double> w = window(rec.plunge_cols[1]);
+    double fw = 0, ww = 0;
+    for (size_t k = 0; k < w.size(); ++k) fw += lift[k] * w[k], ww += w[k] * w[k];
+    p.mean_power_w = fw / static_cast<double>(w.size());
+    p.aero_damping_n_s_per_m = ww > 0 ? -fw / ww : 0.0;
+  }
+  j->plunge = p;
+}
+
+FlowRunSummary Summarize(const FlowCase& c, const FlowSetup& s, const FlowRecord& rec,
+                         const StepLog& log, const TunnelFlow* tunnel) {
+  const FlowCaseOptions& o = c.options;
+  const FlowSolver& solver = *s.solver;
+  const Mesh& mesh = solver.mesh();
+  const ReferenceOptions& ref = s.options.reference;
+  FlowRunSummary j;
+  j.id = {c.name, c.source, c.overrides};
+  j.outcome = {log.failure.empty(), log.failure};
+  j.cells = mesh.num_cells();
+  j.triangles = mesh.num_triangles();
+  j.quadrilaterals = mesh.num_quadrilaterals();
+  j.faces = mesh.num_faces();
+  j.mesh_description = mesh.Describe();
+  j.reference_length_m = ref.length_m;
+  j.reference_velocity_mps = ref.velocity_mps;
+  j.reference_density_kg_m3 = ref.density_kg_m3;
+  j.reference_sound_speed_mps = ref.sound_speed_mps;
+  j.mach = ref.velocity_mps / ref.sound_speed_mps;
+  j.reynolds = s.options.gas.viscous() ? ref.density_kg_m3 * ref.velocity_mps * ref.length_m /
+                                             s.options.gas.Viscosity(o.freestream.temperature_k)
+                                       : 0.0;
+  j.time_scheme = NameOf(TimeSchemeNames(), s.options.time.scheme);
+  j.end_time_s = solver.time();
+  j.steps = log.t.size();
+  const double steps = static_cast<double>(log.t.size());
+  j.inner_iterations_mean = log.t.empty() ? 0.0 : static_cast<double>(log.total_inner) / steps;
+  j.inner_iterations_max = log.max_inner;
+  j.inner_solver = NameOf(InnerSolverNames(), s.options.time.inner_solver);
+  double krylov_total = 0;
+  for (double k : log.krylov) krylov_total += k;
+  j.krylov_iterations_mean = log.t.empty() ? 0.0 : krylov_total / steps;
+  j.residual_evaluations_per_step =
+      log.t.empty() ? 0.0 : static_cast<double>(solver.residual_evaluations()) / steps;
+  j.steps_not_converged = log.unconverged;
+  j.inner_updates_halved = log.halved_updates;
+  j.threads = solver.threads();
+  j.statistics_start_s = o.run.statistics_start_s;
+  SummarizeSignals(o, s, rec, &j);
+  if (tunnel) j.tunnel_time_offset_s = o.inflow.time_offset_s;
+  return j;
+}
+
+}  // namespace
+
+FlowRunResult RunFlowCase(const FlowCase& c, const std::string& out_dir, bool progress,
+                          const TunnelFlow* tunnel) {
+  const FlowCaseOptions& o = c.options;
+  const auto wall_start = std::chrono::steady_clock::now();
+  const bool tunnel_fed = o.inflow.source == InflowSource::kTunnel;
+  PANTO_CHECK(!tunnel_fed || tunnel,
+              c.source + ": flow.inflow.source is tunnel, but no tunnel flow was built for it");
+  if (!tunnel_fed) tunnel = nullptr;
+  // Everything that can be refused is checked before the run directory is touched.
+  FlowSetup s = SetUp(c, tunnel);
+  OpenRunDirectory(out_dir);
+  WriteMshFile(s.mesh_data, (fs::path(out_dir) / "mesh.msh").string());
+
+  FlowRecord record;
+  record.force_cols.resize(s.groups.size() * 6);
+  record.probe_cols.resize(s.probes.size() * 3);
+  record.panhead_cols.resize(s.panhead ? 6 : 0);
+  record.plunge_cols.resize(s.plunge >= 0 ? 2 : 0);
+  record.inflow_cols.resize(tunnel ? 3 : 0);
+  const StepLog log = Integrate(c, s, tunnel, out_dir, progress, &record);
+  WriteFlowTables(out_dir, s, record, log);
+
+  FlowRunResult result;
+  result.summary = Summarize(c, s, record, log, tunnel);
+  result.summary.wall_time_s =
+      std::chrono::duration<double>(std::chrono::steady_clock::now() - wall_start).count();
+  CloseRunDirectory(out_dir, c.text, ToJson(result.summary));
+  return result;
+}
+
+}  // namespace panto

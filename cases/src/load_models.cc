@@ -1,0 +1,18 @@
+#include "panto/cases/load_models.h"
+
+#include "panto/aero/aero_load_model.h"
+#include "panto/flow/cfd_aero.h"
+
+namespace panto {
+
+LoadModelRegistry& LoadModels() {
+  static LoadModelRegistry registry = [] {
+    LoadModelRegistry r;
+    RegisterInstantaneousLoadModels(r);
+    flow::RegisterCfdLoadModel(r);
+    return r;
+  }();
+  return registry;
+}
+
+}  // namespace panto

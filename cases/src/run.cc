@@ -1,0 +1,361 @@
+#include "panto/cases/run.h"
+
+#include <cmath>
+#include <filesystem>
+#include <numbers>
+#include <span>
+
+#include "panto/aero/aero_load_model.h"
+#include "panto/cases/models.h"
+#include "panto/cases/summary_json.h"
+#include "panto/core/error.h"
+#include "panto/core/io.h"
+#include "panto/core/plot.h"
+#include "panto/core/spectrum.h"
+#include "panto/core/statistics.h"
+#include "panto/coupling/windowed_passage.h"
+#include "panto/multibody/articulated_pantograph.h"
+
+namespace fs = std::filesystem;
+
+namespace panto {
+
+namespace {
+
+std::span<const double> Tail(const std::vector<double>& v, size_t first) {
+  return std::span<const double>(v).subspan(first);
+}
+
+// A signal of the summary: its name, unit and samples.
+struct Signal {
+  const char* name;
+  const char* unit;
+  const std::vector<double>* values;
+};
+
+std::vector<Signal> SummarySignals(const PassageSeries& s) {
+  return {{"contact_force", "N", &s.contact_force_n},
+          {"strip_displacement", "m", &s.strip_displacement_m},
+          {"strip_acceleration", "m/s^2", &s.strip_acceleration_mps2},
+          {"lift_strip_support", "N", &s.lift_n[static_cast<int>(AeroBody::kStripSupport)]},
+          {"lift_bracket", "N", &s.lift_n[static_cast<int>(AeroBody::kBracket)]},
+          {"lift_panhead", "N", &s.lift_panhead_n}};
+}
+
+// Off the wire (r <= 0), and on it but pulled (eq. 2's damper, F < 0): the two parts of
+// loss_percent, which counts every sample with F <= 0.
+ContactForceSummary ContactForce(std::span<const double> force, std::span<const double> contact) {
+  ContactForceSummary cf;
+  cf.stats = ComputeContactForceStatistics(force);
+  double off = 0, pulled = 0;
+  for (size_t i = 0; i < contact.size(); ++i) {
+    if (contact[i] == 0.0)
+      ++off;
+    else if (force[i] < 0.0)
+      ++pulled;
+  }
+  cf.separation_percent = 100.0 * off / static_cast<double>(contact.size());
+  cf.tension_percent = 100.0 * pulled / static_cast<double>(contact.size());
+  return cf;
+}
+
+Table TimeSeriesTable(const PassageSeries& s) {
+  Table t;
+  for (const auto& column : s.Columns()) t.Add(column.name, *column.values);
+  return t;
+}
+
+void WriteFigures(const std::string& dir, const Case& c, std::vector<std::string>* warnings) {
+  const std::string ts = "timeseries.csv", psd = "psd.csv", phase = "phase.csv";
+  const std::string where = c.name + ", " + FormatReal(c.options.run.speed_mps * 3.6) + " km/h";
+  auto line = [&](const char* title, const char* y_label, const char* column) {
+    return PlotPanel{std::string(title) + " (" + where + ")",
+                     "position along the line (m)",
+                     y_label,
+                     false,
+                     false,
+                     {{ts, "position_m", column, title}}};
+  };
+  auto spectrum = [&](const char* title, const char* unit, const char* column, const char* label) {
+    return PlotPanel{
+        title, "frequency (Hz)", unit, true, true, {{psd, "frequency_hz", column, label}}};
+  };
+  struct Figure {
+    const char* file;
+    std::vector<PlotPanel> panels;
+  };
+  std::vector<Figure> figures = {
+      {"contact_force.png", {line("contact force", "F_n (N)", "contact_force_n")}},
+      {"strip_displacement.png", {line("strip displacement", "u_s (m)", "strip_displacement_m")}},
+      {"strip_acceleration.png",
+       {line("strip acceleration", "a_s (m/s^2)", "strip_acceleration_mps2")}},
+      {"psd.png",
+       {spectrum("PSD of the contact force", "N^2/Hz", "contact_force_n2_per_hz", "contact force"),
+        spectrum("PSD of the strip displacement", "m^2/Hz", "strip_displacement_m2_per_hz",
+                 "strip displacement"),
+        spectrum("PSD of the strip acceleration", "(m/s^2)^2/Hz",
+                 "strip_acceleration_m2_per_s4_per_hz", "strip acceleration")}},
+      {"phase.png",
+       {PlotPanel{"phase diagram of the contact strip (" + where + ")",
+                  "u_s (m)",
+                  "du_s/dt (m/s)",
+                  false,
+                  false,
+                  {{phase, "strip_displacement_m", "strip_velocity_mps", "strip"}}}}},
+  };
+  if (c.options.run.aero_model != "none") {
+    figures.push_back({"aero_lift.png",
+                       {PlotPanel{"aerodynamic lift (" + where + ")",
+                                  "position along the line (m)",
+                                  "lift (N)",
+                                  false,
+                                  false,
+                                  {{ts, "position_m", "lift_strip_support_n", "strip + support"},
+                                   {ts, "position_m", "lift_bracket_n", "bracket"},
+                                   {ts, "position_m", "lift_panhead_n", "panhead"}}}}});
+  }
+  for (const auto& f : figures) {
+    const std::string problem = PlotPng((fs::path(dir) / f.file).string(), f.panels);
+    if (!problem.empty()) {
+      warnings->push_back("figure " + std::string(f.file) + " not written: " + problem);
+      if (problem.find("not found") != std::string::npos) return;  // same reason for all
+    }
+  }
+}
+
+// psd.csv and phase.csv over the statistics stretch; the PSD's parameters go to the summary.
+void WriteSpectraAndPhase(const std::string& out_dir, const Case& c, const PassageSeries& s,
+                          RunSummary* summary) {
+  const fs::path dir(out_dir);
+  const size_t first = FirstStatisticsSample(c, s);
+  const CaseOptions& o = c.options;
+  Table psd;
+  psd.names = {"frequency_hz", "contact_force_n2_per_hz", "strip_displacement_m2_per_hz",
+               "strip_acceleration_m2_per_s4_per_hz", "lift_panhead_n2_per_hz"};
+  const std::vector<const std::vector<double>*> sources = {
+      &s.contact_force_n, &s.strip_displacement_m, &s.strip_acceleration_mps2, &s.lift_panhead_n};
+  for (const auto* v : sources) {
+    const Spectrum sp = WelchPsd(Tail(*v, first), o.run.output_dt_s, o.output.psd);
+    if (psd.columns.empty()) {
+      psd.columns.push_back(sp.frequency_hz);
+      summary->psd = PsdInfo{NameOf(WindowNames(), o.output.psd.window), o.output.psd.segment_s,
+                             o.output.psd.overlap, sp.resolution_hz, sp.segments};
+    }
+    psd.columns.push_back(sp.density);
+  }
+  WriteCsvAtomic((dir / "psd.csv").string(), psd);
+  Table phase;
+  phase.names = {"time_s", "position_m", "strip_displacement_m", "strip_velocity_mps"};
+  for (const auto* v : {&s.time_s, &s.position_m, &s.strip_displacement_m, &s.strip_velocity_mps})
+    phase.columns.emplace_back(v->begin() + static_cast<std::ptrdiff_t>(first), v->end());
+  WriteCsvAtomic((dir / "phase.csv").string(), phase);
+}
+
+// The models of a run, built before anything is written (bad input is refused first).
+struct RunModels {
+  std::unique_ptr<Pantograph> pantograph;
+  std::unique_ptr<Catenary> catenary;
+  RoofSource roof;
+  InflowSource inflow;
+  AeroModels aero;
+};
+
+RunModels BuildRunModels(const Case& c) {
+  const CaseOptions& o = c.options;
+  RunModels m;
+  PantographOptions pantograph_options = o.pantograph;
+  // "No wind loads" means none: the articulated model's own strip theory on its bars too.
+  if (o.run.aero_model == "none") pantograph_options.articulated.bar_drag = false;
+  m.pantograph = MakePantograph(pantograph_options);
+  m.catenary = std::make_unique<Catenary>(o.catenary);
+  m.roof = MakeRoofSource(c);
+  m.inflow = MakeInflowSource(c);
+  m.aero = MakeAeroModels(c, m.inflow.flow->InflowAt(0.0));
+  return m;
+}
+
+// snapshots.h5's description of the run it came from.
+void DescribeSnapshots(const Case& c, const WindowedAeroLoadModel& model, SnapshotSet* snap) {
+  const CaseOptions& o = c.options;
+  snap->case_yaml = c.text;
+  snap->case_name = c.name;
+  snap->code_version = PANTO_VERSION;
+  snap->parameters = {{"speed_mps", o.run.speed_mps},
+                      {"distance_m", o.run.distance_m},
+                      {"start_position_m", o.run.start_position_m},
+                      {"in_tunnel", o.run.inflow == InflowKind::kTunnel ? 1.0 : 0.0},
+                      {"tunnel_length_m", o.tunnel.length_m},
+                      {"tunnel_area_m2", o.tunnel.area_m2},
+                      {"tunnel_entrance_m", o.tunnel.entrance_position_m},
+                      {"train_length_m", o.train.length_m},
+                      {"train_area_m2", o.train.area_m2},
+                      {"window_s", o.coupling.driver.window_s}};
+  for (const auto& [name, value] : model.Parameters()) snap->parameters[name] = value;
+}
+
+// The windowed passage (run.aero_model cfd, ...): the model and the pantograph coupled window
+// by window, with snapshots.h5 and checkpoints.
+WindowedPassageSummary RunWindowed(const Case& c, RunModels& m, const PassageModels& models,
+                                   const PassageOptions& po, const std::string& out_dir,
+                                   bool resume, bool progress, PassageSeries* series) {
+  const CaseOptions& o = c.options;
+  WindowedPassageOptions wo;
+  wo.driver = o.coupling.driver;
+  wo.checkpoint_every = o.coupling.checkpoint_every;
+  wo.checkpoint_path = out_dir.empty() ? "" : (fs::path(out_dir) / "checkpoint.h5").string();
+  wo.resume = resume;
+  wo.progress = progress;
+  // The case file by its absolute path: --resume may run from another working directory.
+  std::error_code ec;
+  const bool is_file = fs::is_regular_file(c.source, ec);
+  wo.checkpoint_meta = {{"case_source", is_file ? fs::absolute(c.source).string() : c.source},
+                        {"case_text", c.text},
+                        {"case_overrides", JoinLines(c.overrides)}};
+  SnapshotSet snapshots;
+  WindowedPassageSummary w =
+      RunWindowedPassage(m.aero.windowed.get(), models, po, wo, series, &snapshots);
+  if (!out_dir.empty()) {
+    DescribeSnapshots(c, *m.aero.windowed, &snapshots);
+    WriteSnapshots((fs::path(out_dir) / "snapshots.h5").string(), snapshots);
+    // A finished run needs no checkpoint; a failed one keeps its last good one.
+    if (w.passage.ok()) fs::remove(wo.checkpoint_path);
+  }
+  return w;
+}
+
+std::optional<PantographInfo> LinkageInfo(const Pantograph& pantograph, const Case& c,
+                                          std::string* equivalent_yaml) {
+  const auto* linkage = dynamic_cast<const ArticulatedPantograph*>(&pantograph);
+  if (!linkage) return std::nullopt;
+  const auto lin = linkage->Linearise();
+  PantographInfo info;
+  info.working_angle_deg = linkage->working_angle_rad() * 180.0 / std::numbers::pi;
+  info.lifting_preload_nm = linkage->lifting_preload_nm();
+  info.linearised_frequencies_hz = lin.frequencies_hz;
+  info.equivalent_masses_kg = lin.equivalent.masses_kg;
+  info.equivalent_stiffnesses_n_per_m = lin.equivalent.stiffnesses_n_per_m;
+  info.equivalent_dampings_ns_per_m = lin.equivalent.dampings_ns_per_m;
+  *equivalent_yaml = EquivalentLumpedYaml(lin.equivalent, c.name);
+  return info;
+}
+
+}  // namespace
+
+size_t FirstStatisticsSample(const Case& c, const PassageSeries& series) {
+  const double x_first = c.options.run.start_position_m + c.options.run.stats_skip_m;
+  size_t i = 0;
+  while (i + 1 < series.size() && series.position_m[i] < x_first - 1e-9) ++i;
+  return i;
+}
+
+const SignalSummary* RunSummary::Signal(const std::string& name) const {
+  for (const auto& s : signals)
+    if (s.name == name) return &s;
+  return nullptr;
+}
+
+RunSummary SummarizePassage(const Case& c, const PassageSeries& series,
+                            const PassageSummary& passage) {
+  const RunOptions& run = c.options.run;
+  RunSummary r;
+  r.id = {c.name, c.source, c.overrides};
+  r.outcome = {passage.ok(), passage.ok() ? "" : passage.message};
+  r.speed_mps = run.speed_mps;
+  r.aero_model = run.aero_model;
+  r.pantograph = NameOf(PantographModelNames(), c.options.pantograph.model);
+  r.pantograph_bodies = c.options.pantograph.model == PantographModelKind::kLumped
+                            ? c.options.pantograph.masses_kg.size()
+                            : static_cast<size_t>(ArticulatedPantograph::kBodies);
+  r.carbody = NameOf(BaseModelNames(), c.options.carbody.model);
+  r.inflow = NameOf(InflowNames(), run.inflow);
+  r.distance_m = run.distance_m;
+  r.duration_s = run.duration_s();
+  r.output_dt_s = run.output_dt_s;
+  r.samples = series.size();
+  const size_t first = FirstStatisticsSample(c, series);
+  r.statistics_from_m = series.size() ? series.position_m[first] : 0.0;
+  r.statistics_samples = series.size() - first;
+  if (series.size() > first) {
+    for (const Signal& s : SummarySignals(series)) {
+      const auto values = Tail(*s.values, first);
+      if (std::string(s.name) == "contact_force") {
+        r.contact_force = ContactForce(values, Tail(series.in_contact, first));
+        r.signals.push_back({s.name, s.unit, r.contact_force->stats.basic});
+        r.en50367 = CheckEn50367(run.speed_mps, r.contact_force->stats.basic);
+      } else {
+        r.signals.push_back({s.name, s.unit, ComputeStatistics(values)});
+      }
+    }
+  }
+  r.passage = passage;
+  r.wall_time_s = passage.wall_time_s;
+  return r;
+}
+
+RunResult RunCase(const Case& c, const std::string& out_dir, bool progress, bool resume) {
+  const CaseOptions& o = c.options;
+  RunModels m = BuildRunModels(c);
+  const bool windowed = static_cast<bool>(m.aero.windowed);
+  const std::string checkpoint = (fs::path(out_dir) / "checkpoint.h5").string();
+  if (!out_dir.empty()) {
+    OpenRunDirectory(out_dir);
+    // A fresh run must not leave an older run's checkpoint to be resumed.
+    if (!resume) fs::remove(checkpoint);
+  }
+
+  RunResult result;
+  PassageOptions po;
+  po.speed_mps = o.run.speed_mps;
+  po.start_position_m = o.run.start_position_m;
+  po.duration_s = o.run.duration_s();
+  po.output_dt_s = o.run.output_dt_s;
+  po.integrator = o.run.integrator;
+  po.progress = progress;
+  const NoAeroLoads no_loads;  // windowed: the model gives the loads through the driver
+  const PassageModels models{m.pantograph.get(), m.catenary.get(),
+                             windowed ? &no_loads : m.aero.instantaneous.get(), m.roof.base.get(),
+                             m.inflow.flow.get()};
+  if (windowed) {
+    const WindowedPassageSummary w =
+        RunWindowed(c, m, models, po, out_dir, resume, progress, &result.series);
+    result.summary = SummarizePassage(c, result.series, w.passage);
+    result.summary.windowed = WindowedRunInfo{o.run.aero_model, o.coupling.driver, w};
+    result.summary.warnings = w.warnings;
+  } else {
+    result.summary =
+        SummarizePassage(c, result.series, SimulatePassage(models, po, &result.series));
+  }
+  RunSummary& summary = result.summary;
+  summary.carbody_info = m.roof.info;
+  summary.inflow_info = m.inflow.info;
+  std::string equivalent_yaml;
+  summary.pantograph_info = LinkageInfo(*m.pantograph, c, &equivalent_yaml);
+  if (out_dir.empty()) return result;
+
+  const PassageSeries& s = result.series;
+  const fs::path dir(out_dir);
+  WriteCsvAtomic((dir / "timeseries.csv").string(), TimeSeriesTable(s));
+  if (!equivalent_yaml.empty())
+    WriteTextFileAtomic((dir / "equivalent_lumped.yaml").string(), equivalent_yaml);
+  if (summary.ok() && s.size() - FirstStatisticsSample(c, s) >= 2) {
+    WriteSpectraAndPhase(out_dir, c, s, &summary);
+    if (o.output.figures) WriteFigures(out_dir, c, &summary.warnings);
+  }
+  CloseRunDirectory(out_dir, c.text, ToJson(summary));
+  return result;
+}
+
+CheckpointCase ReadCheckpointCase(const std::string& dir) {
+  const std::string path = (fs::path(dir) / "checkpoint.h5").string();
+  PANTO_CHECK(fs::exists(path), "--resume ", dir,
+              ": no checkpoint.h5 there (the run wrote none, "
+              "or coupling.checkpoint_every is 0)");
+  CheckpointCase c;
+  c.source = ReadCheckpointMeta(path, "case_source");
+  c.text = ReadCheckpointMeta(path, "case_text");
+  c.overrides = SplitLines(ReadCheckpointMeta(path, "case_overrides"));
+  c.time_s = CheckpointTime(path);
+  return c;
+}
+
+}  // namespace panto

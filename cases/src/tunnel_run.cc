@@ -1,0 +1,82 @@
+#include "panto/cases/tunnel_run.h"
+
+#include <filesystem>
+
+#include "panto/cases/models.h"
+#include "panto/cases/summary_json.h"
+#include "panto/core/error.h"
+#include "panto/core/io.h"
+#include "panto/core/plot.h"
+
+namespace fs = std::filesystem;
+
+namespace panto {
+
+namespace {
+
+// tunnel.csv: the air at the pantograph and the wall probes' gauge pressures; and its figure.
+void WriteTunnelFiles(const std::string& out_dir, const Case& c, const TunnelSeries& s,
+                      std::vector<std::string>* warnings) {
+  const CaseOptions& o = c.options;
+  const double p0 = o.air.pressure_pa;
+  Table t;
+  t.Add("time_s", s.time_s);
+  t.Add("nose_position_m", s.nose_position_m);
+  t.Add("pantograph_position_m", s.pantograph_position_m);
+  t.Add("u_rel_mps", s.u_rel_mps);
+  t.Add("p_pa", s.p_pa);
+  t.Add("rho_kgm3", s.rho_kgm3);
+  std::vector<double> gauge(s.size());
+  for (size_t i = 0; i < s.size(); ++i) gauge[i] = s.p_pa[i] - p0;
+  t.Add("pantograph_gauge_pa", gauge);
+  std::vector<PlotSeries> curves = {
+      {"tunnel.csv", "time_s", "pantograph_gauge_pa", "at the pantograph"}};
+  for (size_t k = 0; k < o.tunnel.probes_m.size(); ++k) {
+    const std::string name = "probe_" + FormatReal(o.tunnel.probes_m[k]) + "m_gauge_pa";
+    for (size_t i = 0; i < s.size(); ++i) gauge[i] = s.probe_p_pa[k][i] - p0;
+    t.Add(name, gauge);
+    curves.push_back({"tunnel.csv", "time_s", name,
+                      "wall, " + FormatReal(o.tunnel.probes_m[k]) + " m from the entrance"});
+  }
+  const fs::path dir(out_dir);
+  WriteCsvAtomic((dir / "tunnel.csv").string(), t);
+  if (!o.output.figures) return;
+  const std::string problem =
+      PlotPng((dir / "pressure.png").string(),
+              {PlotPanel{"pressure histories (" + c.name + ", " +
+                             FormatReal(o.run.speed_mps * 3.6) + " km/h)",
+                         "time (s)", "pressure - ambient (Pa)", false, false, curves},
+               PlotPanel{"air speed relative to the train at the pantograph",
+                         "time (s)",
+                         "u_rel (m/s)",
+                         false,
+                         false,
+                         {{"tunnel.csv", "time_s", "u_rel_mps", "u_rel"}}}});
+  if (!problem.empty()) warnings->push_back("figure pressure.png not written: " + problem);
+}
+
+}  // namespace
+
+TunnelResult RunTunnel(const Case& c, const std::string& out_dir) {
+  const CaseOptions& o = c.options;
+  PANTO_CHECK(o.run.inflow == InflowKind::kTunnel, c.source,
+              ": panto tunnel needs run.inflow = tunnel (it is ",
+              NameOf(InflowNames(), o.run.inflow), ")");
+  TunnelResult result;
+  const TunnelSummary ts =
+      SimulateTunnel(o.tunnel, o.train, o.air, TunnelRunOptionsOf(c), &result.series);
+  TunnelRunSummary& s = result.summary;
+  s.id = {c.name, c.source, c.overrides};
+  s.speed_mps = o.run.speed_mps;
+  s.tunnel_length_m = o.tunnel.length_m;
+  s.tunnel_area_m2 = o.tunnel.area_m2;
+  s.train_area_m2 = o.train.area_m2;
+  s.report = MakeTunnelReport(c, result.series, ts);
+  if (out_dir.empty()) return result;
+  OpenRunDirectory(out_dir);  // only now: a failed flow leaves no directory behind
+  WriteTunnelFiles(out_dir, c, result.series, &s.warnings);
+  CloseRunDirectory(out_dir, c.text, ToJson(s));
+  return result;
+}
+
+}  // namespace panto

@@ -1,0 +1,120 @@
+#include "panto/core/threads.h"
+
+#include <sched.h>
+#include <unistd.h>
+
+#include <algorithm>
+#include <cmath>
+#include <cstdlib>
+#include <fstream>
+#include <sstream>
+#include <string>
+#include <vector>
+
+namespace panto {
+
+namespace {
+
+const char* Env(const char* name) {
+  const char* v = std::getenv(name);
+  return v && *v ? v : nullptr;
+}
+
+// Cores allowed by a quota of `quota` microseconds per `period`; 0 for none.
+int QuotaCores(double quota, double period) {
+  if (!(quota > 0 && period > 0)) return 0;
+  return std::max(1, static_cast<int>(std::ceil(quota / period - 1e-9)));
+}
+
+// The cgroup paths of this process: v2's ("0::/path") and v1's cpu controller's.
+void CgroupPaths(std::string* v2, std::string* v1_cpu) {
+  std::ifstream in("/proc/self/cgroup");
+  for (std::string line; std::getline(in, line);) {
+    const size_t a = line.find(':'), b = line.find(':', a + 1);
+    if (a == std::string::npos || b == std::string::npos) continue;
+    const std::string controllers = line.substr(a + 1, b - a - 1), path = line.substr(b + 1);
+    if (line.compare(0, a, "0") == 0 && controllers.empty()) *v2 = path;
+    std::stringstream list(controllers);
+    for (std::string c; std::getline(list, c, ',');)
+      if (c == "cpu") *v1_cpu = path;
+  }
+}
+
+int CgroupQuotaCores() {
+  std::string v2, v1;
+  CgroupPaths(&v2, &v1);
+  // A container sees its own cgroup at the mount's root: try the listed path, then the root.
+  for (const std::string& dir : {"/sys/fs/cgroup" + v2, std::string("/sys/fs/cgroup")}) {
+    std::ifstream max(dir + "/cpu.max");
+    std::string quota;
+    double period = 0;
+    if (max >> quota >> period)
+      return quota == "max" ? 0 : QuotaCores(std::atof(quota.c_str()), period);
+  }
+  for (const std::string& root :
+       {std::string("/sys/fs/cgroup/cpu"), std::string("/sys/fs/cgroup/cpu,cpuacct")})
+    for (const std::string& dir : {root + v1, root}) {
+      std::ifstream q(dir + "/cpu.cfs_quota_us"), p(dir + "/cpu.cfs_period_us");
+      double quota = 0, period = 0;
+      if (q >> quota && p >> period) return QuotaCores(quota, period);
+    }
+  return 0;
+}
+
+}  // namespace
+
+UsableCores FindUsableCores() {
+  UsableCores u;
+  cpu_set_t set;
+  CPU_ZERO(&set);
+  if (sched_getaffinity(0, sizeof set, &set) == 0)
+    u.affinity = std::max(1, CPU_COUNT(&set));
+  else
+    u.affinity = std::max(1, static_cast<int>(sysconf(_SC_NPROCESSORS_ONLN)));
+  u.quota = CgroupQuotaCores();
+  return u;
+}
+
+std::string ThreadChoice::Describe() const { return std::to_string(threads) + " (" + source + ")"; }
+
+ThreadChoice DefaultThreads() {
+  if (const char* omp = Env("OMP_NUM_THREADS")) {
+    // A list ("4,2") sets nested levels: the first is the outer loops'.
+    const int n = std::atoi(omp);
+    if (n > 0) return {n, "OMP_NUM_THREADS"};
+  }
+  const UsableCores u = FindUsableCores();
+  if (u.quota > 0 && u.quota < u.affinity) return {u.quota, "cgroup CPU quota"};
+  return {u.affinity, "affinity mask"};
+}
+
+int ResolveThreads(int requested) { return requested > 0 ? requested : DefaultThreads().threads; }
+
+std::string WaitPolicy::Describe() const {
+  if (chosen_by_user) return variable + "=" + value + " (yours)";
+  return variable + "=" + value + " (panto's default)";
+}
+
+// Marks a wait policy panto set itself, so that the re-executed program (and any panto it
+// starts) reports it as panto's, not the user's.
+constexpr const char* kSetByPanto = "PANTO_SET_WAIT_POLICY";
+
+WaitPolicy ChooseWaitPolicy() {
+  const bool ours = Env(kSetByPanto) != nullptr;
+  for (const char* name : {"OMP_WAIT_POLICY", "GOMP_SPINCOUNT"})
+    if (const char* v = Env(name)) return {name, v, !ours};
+  return {"OMP_WAIT_POLICY", "PASSIVE", false};
+}
+
+void ApplyWaitPolicy(char** argv) {
+  const WaitPolicy policy = ChooseWaitPolicy();
+  if (policy.chosen_by_user || Env(kSetByPanto)) return;
+  if (const char* off = Env("PANTO_REEXEC"); off && std::string(off) == "0") return;
+  setenv(policy.variable.c_str(), policy.value.c_str(), 1);
+  setenv(kSetByPanto, "1", 1);
+  // The re-executed program finds the variable set and runs on; should exec fail (no /proc),
+  // the run goes on with OpenMP's default wait, which is only slower on a busy machine.
+  execv("/proc/self/exe", argv);
+}
+
+}  // namespace panto
