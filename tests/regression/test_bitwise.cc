@@ -11,6 +11,7 @@
 #include <filesystem>
 #include <fstream>
 
+#include "json_path.h"
 #include "panto/cases/run.h"
 #include "panto/cases/summary_json.h"
 
@@ -22,16 +23,7 @@ namespace {
 const std::string kSource = PANTO_SOURCE_DIR;
 constexpr double kRelativeTolerance = 1e-12;  // the default suite's, see above
 
-const nlohmann::json& At(const nlohmann::json& j, const std::string& path) {
-  const nlohmann::json* node = &j;
-  size_t begin = 0;
-  while (begin <= path.size()) {
-    const size_t end = std::min(path.find('.', begin), path.size());
-    node = &node->at(path.substr(begin, end - begin));
-    begin = end + 1;
-  }
-  return *node;
-}
+using testing::At;
 
 class Bitwise : public ::testing::TestWithParam<std::string> {};
 

@@ -9,6 +9,7 @@
 #include <filesystem>
 #include <fstream>
 
+#include "json_path.h"
 #include "panto/cases/run.h"
 #include "panto/cases/summary_json.h"
 #include "panto/flow/flow_case.h"
@@ -20,17 +21,7 @@ namespace {
 
 const std::string kSource = PANTO_SOURCE_DIR;
 
-// "signals.contact_force.mean" -> summary["signals"]["contact_force"]["mean"]
-const nlohmann::json& At(const nlohmann::json& j, const std::string& path) {
-  const nlohmann::json* node = &j;
-  size_t begin = 0;
-  while (begin <= path.size()) {
-    const size_t end = std::min(path.find('.', begin), path.size());
-    node = &node->at(path.substr(begin, end - begin));
-    begin = end + 1;
-  }
-  return *node;
-}
+using testing::At;
 
 class Regression : public ::testing::TestWithParam<std::string> {};
 
