@@ -164,6 +164,11 @@ int Tunnel(const std::string& case_path, const std::vector<std::string>& overrid
            std::string out_dir, bool quiet) {
   const panto::Case c = LoadAndAnnounce("tunnel", case_path, overrides, "_tunnel", quiet, &out_dir);
   const panto::TunnelResult r = panto::RunTunnel(c, out_dir);
+  if (!r.summary.outcome.ok) {
+    std::fprintf(stderr, "panto: tunnel failed: %s\n", r.summary.outcome.failure.c_str());
+    std::printf("wrote %s/\n", out_dir.c_str());
+    return kExitFailure;
+  }
   const panto::TunnelReport& t = r.summary.report;
   for (const auto& p : t.probes)
     std::printf("  probe %6.1f m: nose-entry wave %8.1f Pa, max %8.1f Pa, min %8.1f Pa\n",
@@ -233,6 +238,11 @@ int Flow(const std::string& case_path, const std::vector<std::string>& overrides
     std::fflush(stdout);
   }
   const panto::InflowSource inflow = panto::MakeFlowCaseInflow(c);
+  if (!inflow.outcome.ok) {
+    std::fprintf(stderr, "panto: the tunnel flow of %s failed: %s\n",
+                 c.options.inflow.tunnel_case.c_str(), inflow.outcome.failure.c_str());
+    return kExitFailure;
+  }
   const panto::FlowRunResult r =
       panto::RunFlowCase(c, out_dir, /*progress=*/!quiet, inflow.flow.get());
   PrintFlow(r.summary);
@@ -243,12 +253,18 @@ int Flow(const std::string& case_path, const std::vector<std::string>& overrides
 int Validate(const std::string& case_path, const std::vector<std::string>& overrides, bool quiet) {
   if (panto::flow::IsFlowCaseFile(case_path)) {
     const panto::flow::FlowCase c = panto::flow::LoadFlowCase(case_path, overrides);
-    if (!quiet) std::printf("effective parameters:\n%s", c.effective.c_str());
+    if (!quiet) {
+      std::printf("effective parameters:\n%s", c.effective.c_str());
+      PrintThreads(c.options.flow.time.threads);
+    }
     std::printf("%s: valid (flow case)\n", c.source.c_str());
     return 0;
   }
   const panto::Case c = panto::LoadCase(case_path, overrides);
-  if (!quiet) std::printf("effective parameters:\n%s", c.effective.c_str());
+  if (!quiet) {
+    std::printf("effective parameters:\n%s", c.effective.c_str());
+    if (c.options.windowed()) PrintThreads(0);
+  }
   std::printf("%s: valid\n", c.source.c_str());
   return 0;
 }

@@ -1,23 +1,33 @@
 #!/usr/bin/env bash
-# The flow solver's speed on a busy machine (issue 27), whole-run wall times of `panto flow`:
+# The flow solver's speed on a busy machine (issue 27). panto sets the OpenMP wait unless the
+# user chose one (core/threads.h): a brief spin (GOMP_SPINCOUNT=10000) when its threads find free
+# cores, a passive wait when other processes hold them. Against OpenMP's own default (libgomp
+# spins 300 000 rounds at every barrier before it sleeps), on 2 threads:
 #
-#   1. alone: panto's default (a passive OpenMP wait, set by panto) against OpenMP's own
-#      default (threads spin at every barrier before sleeping: PANTO_REEXEC=0 with no wait
-#      policy in the environment), interleaved, on the panhead (10 ms of flow) and on the
-#      cylinder (5 ms); both medians reported;
-#   2. beside two busy processes that this script starts and stops itself (shell loops, each
-#      bounded by `timeout`): the panhead run, both ways, against its time alone.
+#   1. alone, the panhead and cylinder benchmarks (build/bench/bench_panto: one dual-time step
+#      of the panhead section, one of the cylinder 2D-2 case, 2 threads) with GOMP_SPINCOUNT=10000
+#      (panto's choice on free cores; the benchmark binary does not choose) and with OpenMP's
+#      default, in turn, REPEATS rounds; the medians and their ratio;
+#   2. the user's command of the issue, `panto flow data/cases/flow_panhead_open_360.yaml` over
+#      10 ms (meshing included), alone and beside two busy processes that this script starts
+#      and stops itself (shell loops, each bounded by `timeout`), panto choosing its wait; the
+#      same beside them with OpenMP's default once.
 #
-# Targets: beside the two processes at most 3 times the time alone (ideal 2 on 2 cores; 20 with
-# OpenMP's spinning default); alone, within 5 % of OpenMP's default.
-# Usage: bench/busy_machine.sh [BUILD_DIR] [REPEATS]   (REPEATS, default 3, runs per figure)
+# Targets: beside the two processes at most 3 times the time alone (ideal 2 on 2 cores);
+# alone, within 5 % of OpenMP's default. Exit 1 when a target is missed.
+# Usage: bench/busy_machine.sh [BUILD_DIR] [REPEATS]   (REPEATS, default 5)
 set -euo pipefail
 here=$(cd "$(dirname "$0")/.." && pwd)
 build=${1:-$here/build}
-repeats=${2:-3}
+repeats=${2:-5}
 panto=$build/apps/panto
-[ -x "$panto" ] || { echo "busy_machine.sh: no $panto (build first)" >&2; exit 2; }
-case "$repeats" in ''|*[!0-9]*|0) echo "busy_machine.sh: REPEATS = '$repeats': give a positive integer" >&2; exit 2;; esac
+bench=$build/bench/bench_panto
+for b in "$panto" "$bench"; do
+  [ -x "$b" ] || { echo "busy_machine.sh: no $b (build first)" >&2; exit 2; }
+done
+case "$repeats" in
+  '' | *[!0-9]* | 0) echo "busy_machine.sh: REPEATS = '$repeats': give a positive integer" >&2; exit 2 ;;
+esac
 work=$(mktemp -d)
 busy_pids=()
 stop_busy() {
@@ -26,76 +36,81 @@ stop_busy() {
   busy_pids=()
 }
 trap 'stop_busy; rm -rf "$work"' EXIT
-unset OMP_WAIT_POLICY GOMP_SPINCOUNT OMP_NUM_THREADS PANTO_SET_WAIT_POLICY
+unset OMP_WAIT_POLICY GOMP_SPINCOUNT KMP_BLOCKTIME OMP_NUM_THREADS PANTO_SET_WAIT_POLICY
+panto_wait=(GOMP_SPINCOUNT=10000)  # panto's choice on free cores (the benchmark does not choose)
+openmp_wait=(PANTO_REEXEC=0)      # panto leaves OpenMP's default alone
+
+median() { python3 -c "import statistics, sys; print(f'{statistics.median(map(float, sys.argv[1:])):.4g}')" "$@"; }
+
+# One benchmark's real time per step (ms) with the environment given.
+step_ms() {
+  local filter=$1; shift
+  env "$@" "$bench" --benchmark_filter="$filter" --benchmark_format=csv 2>/dev/null |
+    awk -F, '/^"BM_/ {print $3}'
+}
+
+echo "panto: $("$panto" --version); $(nproc) cores; $repeats rounds" >&2
+echo "panto's choice now: $("$panto" validate "$here/data/cases/flow_panhead_open_360.yaml" | grep '^threads')" >&2
+# Each round runs both ways back to back: the machine's speed drifts by more than 5 % over
+# minutes, so the rounds' ratios (paired) say more than the ratio of the medians.
+declare -A quiet
+for name in FlowPanheadStep FlowDualTimeStep; do
+  a=() b=()
+  for _ in $(seq "$repeats"); do
+    a+=("$(step_ms "BM_$name/2/" "${panto_wait[@]}")")
+    b+=("$(step_ms "BM_$name/2/" "${openmp_wait[@]}")")
+  done
+  quiet[$name]="${a[*]};${b[*]}"
+  echo "BM_$name/2 alone: panto's wait ${a[*]} ms, OpenMP's default ${b[*]} ms" >&2
+done
 
 panhead=(flow "$here/data/cases/flow_panhead_open_360.yaml" --quiet
          --set flow.time.end_time_s=0.01 --set flow.output.statistics_start_s=0.005
-         --set flow.output.fields_every_s=0)
-cylinder=(flow "$here/data/cases/flow_cylinder_2d2.yaml" --quiet
-          --set flow.time.end_time_s=0.005 --set flow.output.statistics_start_s=0.002
-          --set flow.output.fields_every_s=0)
-
-# timed MODE ARGS...: wall seconds of one run; MODE panto (its default) or openmp (OpenMP's).
+         --set flow.output.fields_every_s=0 --out "$work/run")
+# Wall seconds of one `panto flow` run with the environment given.
 timed() {
-  local mode=$1; shift
   local start end
   start=$(date +%s.%N)
-  if [ "$mode" = openmp ]; then
-    PANTO_REEXEC=0 "$panto" "$@" --out "$work/run" > /dev/null
-  else
-    "$panto" "$@" --out "$work/run" > /dev/null
-  fi
+  env "$@" "$panto" "${panhead[@]}" > /dev/null 2>&1
   end=$(date +%s.%N)
   python3 -c "print(f'{$end - $start:.3f}')"
 }
-
-median() { python3 -c "import statistics, sys; print(f'{statistics.median(map(float, sys.argv[1:])):.3f}')" "$@"; }
-
-# interleaved NAME ARGS...: REPEATS runs each way, alternating; prints the two medians.
-interleaved() {
-  local name=$1; shift
-  local a=() b=()
-  for _ in $(seq "$repeats"); do
-    a+=("$(timed panto "$@")")
-    b+=("$(timed openmp "$@")")
-  done
-  local ma mb
-  ma=$(median "${a[@]}"); mb=$(median "${b[@]}")
-  echo "$name alone: panto's default ${ma} s (${a[*]}), OpenMP's default ${mb} s (${b[*]}): $(python3 -c "print(f'{100 * ($ma / $mb - 1):+.1f} %')")" >&2
-  echo "$ma $mb"
-}
-
-echo "panto: $("$panto" --version); threads: $(nproc) cores; $repeats runs per figure" >&2
-read -r panhead_alone panhead_alone_openmp < <(interleaved panhead "${panhead[@]}")
-read -r cylinder_alone cylinder_alone_openmp < <(interleaved cylinder "${cylinder[@]}")
+alone=() alone_openmp=()
+for _ in $(seq "$repeats"); do
+  alone+=("$(timed X=panto)")
+  alone_openmp+=("$(timed "${openmp_wait[@]}")")
+done
+echo "panto flow (panhead, 10 ms) alone: ${alone[*]} s; with OpenMP's default ${alone_openmp[*]} s" >&2
 
 # Two busy single-threaded processes, bounded so that a killed script leaves none behind.
 for _ in 1 2; do
-  timeout 1200 sh -c 'while :; do :; done' &
+  timeout 1800 sh -c 'while :; do :; done' &
   busy_pids+=($!)
 done
 sleep 1
-busy=() busy_openmp=()
-for _ in $(seq "$repeats"); do
-  busy+=("$(timed panto "${panhead[@]}")")
-done
-# OpenMP's spinning default is slow beside the busy processes: one run says how slow.
-busy_openmp+=("$(timed openmp "${panhead[@]}")")
+echo "panto's choice beside them: $("$panto" validate "$here/data/cases/flow_panhead_open_360.yaml" | grep '^threads')" >&2
+busy=()
+for _ in $(seq "$repeats"); do busy+=("$(timed X=panto)"); done
+busy_openmp=$(timed "${openmp_wait[@]}")
 stop_busy
+echo "panto flow beside two busy processes: ${busy[*]} s; with OpenMP's default $busy_openmp s" >&2
 
-busy_median=$(median "${busy[@]}")
-python3 - "$panhead_alone" "$busy_median" "${busy_openmp[0]}" "$panhead_alone_openmp" \
-         "$cylinder_alone" "$cylinder_alone_openmp" "${busy[*]}" <<'PY'
-import sys
-alone, busy, busy_omp, alone_omp, cyl, cyl_omp = map(float, sys.argv[1:7])
-ratio, ratio_omp = busy / alone, busy_omp / alone_omp
-print(f"panhead beside two busy processes: panto's default {busy:.2f} s ({sys.argv[7]}), "
-      f"{ratio:.2f} x its {alone:.2f} s alone (target <= 3, ideal 2)")
-print(f"                                   OpenMP's default {busy_omp:.2f} s, {ratio_omp:.1f} x "
+python3 - "${quiet[FlowPanheadStep]}" "${quiet[FlowDualTimeStep]}" "$(median "${alone[@]}")" \
+         "$(median "${busy[@]}")" "$(median "${alone_openmp[@]}")" "$busy_openmp" <<'PY'
+import statistics, sys
+def paired(arg):
+    a, b = ([float(x) for x in half.split()] for half in arg.split(";"))
+    return statistics.median(a), statistics.median(b), statistics.median(x / y for x, y in zip(a, b))
+(ph, ph_omp, ph_r), (cy, cy_omp, cy_r) = paired(sys.argv[1]), paired(sys.argv[2])
+alone, busy, alone_omp, busy_omp = map(float, sys.argv[3:7])
+ratio = busy / alone
+for name, x, y, r in (("panhead", ph, ph_omp, ph_r), ("cylinder", cy, cy_omp, cy_r)):
+    print(f"alone, {name} step: {x:.3f} ms against {y:.3f} ms with OpenMP's default (medians); "
+          f"the rounds' ratios' median {100 * (r - 1):+.1f} % (target within 5 %)")
+print(f"panto flow beside two busy processes: {busy:.2f} s, {ratio:.2f} x its {alone:.2f} s alone "
+      f"(target <= 3, ideal 2); OpenMP's default {busy_omp:.1f} s, {busy_omp / alone_omp:.0f} x "
       f"its {alone_omp:.2f} s alone")
-print(f"alone: panhead {100 * (alone / alone_omp - 1):+.1f} %, cylinder "
-      f"{100 * (cyl / cyl_omp - 1):+.1f} % against OpenMP's default (target within 5 %)")
-ok = ratio <= 3 and alone <= 1.05 * alone_omp and cyl <= 1.05 * cyl_omp
+ok = ratio <= 3 and ph_r <= 1.05 and cy_r <= 1.05
 print("busy_machine:", "targets met" if ok else "TARGETS MISSED")
 sys.exit(0 if ok else 1)
 PY

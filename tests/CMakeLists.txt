@@ -30,6 +30,7 @@ endfunction()
 
 panto_gtest(unit_tests
   unit/test_keys.cc
+  unit/test_threads.cc
   unit/test_case.cc
   unit/test_statistics.cc
   unit/test_progress.cc
@@ -78,6 +79,10 @@ set_tests_properties(cli.bad_input PROPERTIES LABELS cli ENVIRONMENT "${panto_te
 add_test(NAME cli.layering
          COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli/test_layering.sh ${PROJECT_SOURCE_DIR})
 set_tests_properties(cli.layering PROPERTIES LABELS cli)
+add_test(NAME cli.threads
+         COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli/test_threads.sh $<TARGET_FILE:panto>
+                 ${PROJECT_SOURCE_DIR})
+set_tests_properties(cli.threads PROPERTIES LABELS cli)
 add_test(NAME cli.run_examples
          COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli/test_run_examples.sh $<TARGET_FILE:panto>
                  ${PROJECT_SOURCE_DIR})

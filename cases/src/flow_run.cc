@@ -29,6 +29,7 @@ namespace {
 // Everything a flow run needs, built (and so checked) before the run directory is touched.
 struct FlowSetup {
   MeshData mesh_data;
+  std::unique_ptr<Mesh> mesh;  // at rest: the mesh motion refers to it
   std::unique_ptr<FlowSolver> solver;
   FlowOptions options;
   // The panhead: forces in newtons, and a body in prescribed plunge on a moving mesh.
@@ -50,7 +51,8 @@ FlowSetup SetUp(const FlowCase& c, const TunnelFlow* tunnel) {
   for (size_t k = 0; k + 1 < o.boundary.periodic.size(); k += 2)
     periodic.push_back({o.boundary.periodic[k], o.boundary.periodic[k + 1]});
   s.mesh_data = MakeMeshData(o.mesh);
-  const Mesh mesh = Mesh::Build(s.mesh_data, periodic);
+  s.mesh = std::make_unique<Mesh>(Mesh::Build(s.mesh_data, periodic));
+  const Mesh& mesh = *s.mesh;
   s.options = o.flow;
   s.options.reference = o.Reference();
   std::vector<BoundaryCondition> bcs = MakeBoundaryConditions(o, mesh, tunnel);

@@ -94,7 +94,11 @@ RoofSource MakeRoofSource(const Case& c) {
     case BaseModelKind::kVehicle: {
       CaseVehicle run = SimulateCaseVehicle(c);
       const VehicleSummary& vs = run.summary;
-      PANTO_CHECK(vs.ok, "carbody.model = vehicle: the vehicle model failed: ", vs.message);
+      if (!vs.ok) {
+        source.outcome = {false,
+                          "carbody.model = vehicle: the vehicle model failed: " + vs.message};
+        return source;
+      }
       source.roof = std::move(run.roof);
       source.base =
           std::make_unique<SampledBase>("vehicle", false, o.run.speed_mps, source.roof.time_s,
@@ -173,6 +177,10 @@ InflowSource MakeInflowSource(const Case& c) {
   }
   TunnelSeries series;
   const TunnelSummary ts = SimulateTunnel(o.tunnel, o.train, o.air, TunnelRunOptionsOf(c), &series);
+  if (!ts.ok) {
+    source.outcome = {false, ts.message};
+    return source;
+  }
   source.info.tunnel = MakeTunnelReport(c, series, ts);
   // The pantograph meets the annulus flow at the entrance and leaves it at the exit.
   const double V = o.run.speed_mps;

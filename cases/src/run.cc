@@ -151,13 +151,15 @@ void WriteSpectraAndPhase(const std::string& out_dir, const Case& c, const Passa
   WriteCsvAtomic((dir / "phase.csv").string(), phase);
 }
 
-// The models of a run, built before anything is written (bad input is refused first).
+// The models of a run, built before anything is written (bad input is refused first). A roof
+// or inflow model that fails numerically leaves `failure` set and the later models unbuilt.
 struct RunModels {
   std::unique_ptr<Pantograph> pantograph;
   std::unique_ptr<Catenary> catenary;
   RoofSource roof;
   InflowSource inflow;
   AeroModels aero;
+  std::string failure;
 };
 
 RunModels BuildRunModels(const Case& c) {
@@ -169,9 +171,34 @@ RunModels BuildRunModels(const Case& c) {
   m.pantograph = MakePantograph(pantograph_options);
   m.catenary = std::make_unique<Catenary>(o.catenary);
   m.roof = MakeRoofSource(c);
+  if (!m.roof.outcome.ok) {
+    m.failure = m.roof.outcome.failure;
+    return m;
+  }
   m.inflow = MakeInflowSource(c);
+  if (!m.inflow.outcome.ok) {
+    m.failure = m.inflow.outcome.failure;
+    return m;
+  }
   m.aero = MakeAeroModels(c, m.inflow.flow->InflowAt(0.0));
   return m;
+}
+
+// A run that ends before its passage starts: a roof or inflow model failed numerically. The
+// summary says why; there is no series to write.
+RunResult FailedBeforeThePassage(const Case& c, const RunModels& m, const std::string& out_dir) {
+  RunResult result;
+  PassageSummary passage;
+  passage.termination = PassageSummary::Termination::kFailure;
+  passage.message = m.failure;
+  result.summary = SummarizePassage(c, result.series, passage);
+  result.summary.carbody_info = m.roof.info;
+  result.summary.inflow_info = m.inflow.info;
+  if (!out_dir.empty()) {
+    OpenRunDirectory(out_dir);
+    CloseRunDirectory(out_dir, c.text, ToJson(result.summary));
+  }
+  return result;
 }
 
 // snapshots.h5's description of the run it came from.
@@ -295,6 +322,7 @@ RunSummary SummarizePassage(const Case& c, const PassageSeries& series,
 RunResult RunCase(const Case& c, const std::string& out_dir, bool progress, bool resume) {
   const CaseOptions& o = c.options;
   RunModels m = BuildRunModels(c);
+  if (!m.failure.empty()) return FailedBeforeThePassage(c, m, out_dir);
   const bool windowed = static_cast<bool>(m.aero.windowed);
   const std::string checkpoint = (fs::path(out_dir) / "checkpoint.h5").string();
   if (!out_dir.empty()) {

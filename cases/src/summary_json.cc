@@ -248,12 +248,12 @@ nlohmann::json ToJson(const TrackSummary& s) {
 nlohmann::json ToJson(const TunnelRunSummary& s) {
   nlohmann::json j;
   PutIdentity(j, s.id, false);
-  j["status"] = "success";
+  PutOutcome(j, s.outcome);
   j["speed_mps"] = s.speed_mps;
   j["tunnel_length_m"] = s.tunnel_length_m;
   j["tunnel_area_m2"] = s.tunnel_area_m2;
   j["train_area_m2"] = s.train_area_m2;
-  j.update(TunnelReportJson(s.report));
+  if (s.outcome.ok) j.update(TunnelReportJson(s.report));
   j["warnings"] = s.warnings;
   return j;
 }

@@ -71,10 +71,11 @@ TunnelResult RunTunnel(const Case& c, const std::string& out_dir) {
   s.tunnel_length_m = o.tunnel.length_m;
   s.tunnel_area_m2 = o.tunnel.area_m2;
   s.train_area_m2 = o.train.area_m2;
-  s.report = MakeTunnelReport(c, result.series, ts);
+  s.outcome = {ts.ok, ts.message};
+  if (ts.ok) s.report = MakeTunnelReport(c, result.series, ts);
   if (out_dir.empty()) return result;
-  OpenRunDirectory(out_dir);  // only now: a failed flow leaves no directory behind
-  WriteTunnelFiles(out_dir, c, result.series, &s.warnings);
+  OpenRunDirectory(out_dir);
+  if (ts.ok) WriteTunnelFiles(out_dir, c, result.series, &s.warnings);
   CloseRunDirectory(out_dir, c.text, ToJson(s));
   return result;
 }

@@ -179,7 +179,8 @@ CheckResult NoseEntryWave() {
   const double t_front = (5.0 + train.nose_length_m) / run.speed_mps + 400.0 / c0;
   run.duration_s = t_front + 0.3;
   TunnelSeries s;
-  SimulateTunnel(tunnel, train, air, run, &s);
+  const TunnelSummary summary = SimulateTunnel(tunnel, train, air, run, &s);
+  PANTO_CHECK(summary.ok, "nose-entry wave: ", summary.message);
   const size_t i =
       std::min(s.size() - 1,
                static_cast<size_t>(std::lround((t_front + 0.25) / (s.time_s[1] - s.time_s[0]))));

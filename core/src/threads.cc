@@ -84,26 +84,74 @@ ThreadChoice DefaultThreads() {
     if (n > 0) return {n, "OMP_NUM_THREADS"};
   }
   const UsableCores u = FindUsableCores();
-  if (u.quota > 0 && u.quota < u.affinity) return {u.quota, "cgroup CPU quota"};
-  return {u.affinity, "affinity mask"};
+  ThreadChoice choice = u.quota > 0 && u.quota < u.affinity
+                            ? ThreadChoice{u.quota, "cgroup CPU quota"}
+                            : ThreadChoice{u.affinity, "affinity mask"};
+  for (const char* name : {"OMPI_COMM_WORLD_LOCAL_SIZE", "MPI_LOCALNRANKS"}) {
+    const char* ranks = Env(name);
+    const int n = ranks ? std::atoi(ranks) : 0;
+    if (n > 1) {
+      choice.threads = std::max(1, choice.threads / n);
+      choice.source += " / " + std::to_string(n) + " MPI ranks on this node";
+      break;
+    }
+  }
+  return choice;
 }
 
 int ResolveThreads(int requested) { return requested > 0 ? requested : DefaultThreads().threads; }
 
 std::string WaitPolicy::Describe() const {
   if (chosen_by_user) return variable + "=" + value + " (yours)";
-  return variable + "=" + value + " (panto's default)";
+  return variable + "=" + value + " (panto's default: " + reason + ")";
 }
 
 // Marks a wait policy panto set itself, so that the re-executed program (and any panto it
 // starts) reports it as panto's, not the user's.
 constexpr const char* kSetByPanto = "PANTO_SET_WAIT_POLICY";
 
+WaitPolicy PantoWaitPolicy(int threads, int cores, int others_running) {
+  // Measured (bench/busy_machine.sh, docs/user_guide.md): on free cores 10 000 rounds keep
+  // OpenMP's speed (the cylinder's step 3 % faster in ten paired runs, 1000 rounds 5 % slower),
+  // where a passive wait loses 10-30 %; beside busy processes a passive wait comes nearest the
+  // fair share (2.1 times alone on 2 cores beside two), where 10 000 rounds took 2-8 times and
+  // libgomp's 300 000 took 4-80 times. A load that arrives after the start meets the spin.
+  if (threads > 1 && others_running + threads > cores)
+    return {"OMP_WAIT_POLICY", "PASSIVE", false,
+            "sleep at once: " + std::to_string(others_running) +
+                " threads of other processes were running on " + std::to_string(cores) + " cores"};
+  return {"GOMP_SPINCOUNT", "10000", false, "spin briefly, then sleep"};
+}
+
+int OtherRunningThreads() {
+  int least = -1;
+  for (int look = 0; look < 3; ++look) {
+    if (look > 0) usleep(5000);
+    std::ifstream in("/proc/stat");
+    int running = -1;
+    for (std::string key; in >> key;) {
+      if (key == "procs_running") {
+        in >> running;
+        break;
+      }
+      in.ignore(1 << 20, '\n');
+    }
+    if (running < 1) return 0;
+    least = least < 0 ? running - 1 : std::min(least, running - 1);
+  }
+  return std::max(0, least);
+}
+
 WaitPolicy ChooseWaitPolicy() {
   const bool ours = Env(kSetByPanto) != nullptr;
-  for (const char* name : {"OMP_WAIT_POLICY", "GOMP_SPINCOUNT"})
-    if (const char* v = Env(name)) return {name, v, !ours};
-  return {"OMP_WAIT_POLICY", "PASSIVE", false};
+  for (const char* name : {"OMP_WAIT_POLICY", "GOMP_SPINCOUNT", "KMP_BLOCKTIME"})
+    if (const char* v = Env(name)) {
+      WaitPolicy p{name, v, !ours, ""};
+      if (ours) p.reason = Env("PANTO_WAIT_REASON") ? Env("PANTO_WAIT_REASON") : "set at start";
+      return p;
+    }
+  return PantoWaitPolicy(DefaultThreads().threads, FindUsableCores().cores(),
+                         OtherRunningThreads());
 }
 
 void ApplyWaitPolicy(char** argv) {
@@ -112,6 +160,7 @@ void ApplyWaitPolicy(char** argv) {
   if (const char* off = Env("PANTO_REEXEC"); off && std::string(off) == "0") return;
   setenv(policy.variable.c_str(), policy.value.c_str(), 1);
   setenv(kSetByPanto, "1", 1);
+  setenv("PANTO_WAIT_REASON", policy.reason.c_str(), 1);
   // The re-executed program finds the variable set and runs on; should exec fail (no /proc),
   // the run goes on with OpenMP's default wait, which is only slower on a busy machine.
   execv("/proc/self/exe", argv);

@@ -247,7 +247,8 @@ TunnelSummary SimulateTunnel(const TunnelOptions& tunnel, const TrainOptions& tr
   std::vector<double> before(n_obs), after(n_obs);
   observe(0.0, &after);
   double t_before = 0.0, t_after = 0.0;
-  for (size_t k = 0; k < samples; ++k) {
+  TunnelSummary summary;
+  for (size_t k = 0; k < samples && summary.ok; ++k) {
     const double t = times[k];
     while (t_after < t - 1e-12) {
       before.swap(after);
@@ -256,11 +257,16 @@ TunnelSummary SimulateTunnel(const TunnelOptions& tunnel, const TrainOptions& tr
       t_after = flow.time();
       // A numerical failure is reported, never carried on silently.
       int bad = -1;
-      PANTO_CHECK(flow.IsPhysical(&bad), "tunnel flow: non-physical state at t = ", t_after,
-                  " s in the cell at ", flow.x_centre(bad),
-                  " m from the entrance: reduce tunnel.cfl or tunnel.cell_m");
+      if (!flow.IsPhysical(&bad)) {
+        summary.ok = false;
+        summary.message = "tunnel flow: non-physical state at t = " + FormatReal(t_after) +
+                          " s in the cell at " + FormatReal(flow.x_centre(bad)) +
+                          " m from the entrance: reduce tunnel.cfl or tunnel.cell_m";
+        break;
+      }
       observe(t_after, &after);
     }
+    if (!summary.ok) break;
     const double w = t_after > t_before ? (t - t_before) / (t_after - t_before) : 1.0;
     auto at = [&](size_t j) {
       // A train point entering or leaving the tunnel between the two is taken from the side
@@ -283,7 +289,6 @@ TunnelSummary SimulateTunnel(const TunnelOptions& tunnel, const TrainOptions& tr
           inside < 0.0 || inside > tunnel.length_m ? nan : at(3 + n_probe + j));
     }
   }
-  TunnelSummary summary;
   summary.steps = flow.steps();
   summary.cells = cells;
   summary.wall_time_s =

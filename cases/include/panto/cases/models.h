@@ -38,16 +38,18 @@ CaseVehicle SimulateCaseVehicle(const Case& c);
 // The roof motion of a case's `carbody` section over the run: none, from a file, or from the
 // vertical vehicle on a synthesised track (then `roof` holds its sampled motion).
 struct RoofSource {
-  std::unique_ptr<BaseExcitation> base;
+  std::unique_ptr<BaseExcitation> base;  // null when the vehicle failed
   RoofInfo info;
   RoofSeries roof;
+  Outcome outcome;  // the vehicle's numerical failure, if any
 };
 RoofSource MakeRoofSource(const Case& c);
 
 // The air at the pantograph over the run: the open air, or the 1D train-tunnel flow.
 struct InflowSource {
-  std::unique_ptr<TunnelFlow> flow;
+  std::unique_ptr<TunnelFlow> flow;  // null when the tunnel flow failed
   InflowInfo info;
+  Outcome outcome;  // the tunnel flow's numerical failure, if any
 };
 InflowSource MakeInflowSource(const Case& c);
 // The tunnel inflow of a flow case with flow.inflow.source: tunnel, from the `panto run` case

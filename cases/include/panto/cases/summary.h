@@ -152,6 +152,7 @@ struct TrackSummary {
 // `panto tunnel`.
 struct TunnelRunSummary {
   CaseIdentity id;
+  Outcome outcome;
   double speed_mps = 0, tunnel_length_m = 0, tunnel_area_m2 = 0, train_area_m2 = 0;
   TunnelReport report;
   std::vector<std::string> warnings;

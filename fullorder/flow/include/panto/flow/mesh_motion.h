@@ -27,9 +27,10 @@ struct MovingBody {
 
 class MeshMotion {
  public:
-  // Weights for `mesh`'s nodes as they are now (the reference position). Throws panto::Error
-  // if a body names a group the mesh lacks, a group belongs to two bodies, or two rigid zones
-  // overlap (they would be torn apart by opposite motions).
+  // Weights for `mesh`'s nodes as they are now (the reference position). The mesh must outlive
+  // the motion: NodesAt reads it. Throws panto::Error if a body names a group the mesh lacks, a
+  // group belongs to two bodies, or two rigid zones overlap (they would be torn apart by
+  // opposite motions).
   MeshMotion(const Mesh& mesh, std::vector<MovingBody> bodies, double exponent = 3.0);
 
   int num_bodies() const { return static_cast<int>(bodies_.size()); }

@@ -103,6 +103,9 @@ struct TunnelSummary {
   long steps = 0;
   int cells = 0;
   double wall_time_s = 0.0;
+  // A numerical failure (a non-physical state): the series ends at the last sample before it.
+  bool ok = true;
+  std::string message;
 };
 
 TunnelSummary SimulateTunnel(const TunnelOptions& tunnel, const TrainOptions& train,
