@@ -51,6 +51,7 @@ endif()
 
 add_subdirectory(core)
 add_subdirectory(fullorder)
+add_subdirectory(rom)
 add_subdirectory(cases)
 add_subdirectory(apps)
 

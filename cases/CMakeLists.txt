@@ -1,8 +1,8 @@
 # panto::cases — the composition root: the case schema over every section, the model assembly
 # (pantograph, catenary, roof motion, inflow, aerodynamic load model from the registry), the run
 # directory and summary.json, the commands' logic (run, track, tunnel, flow), the paper report
-# and the verification ladder. Above the models: it depends on fullorder (and later rom), never
-# the other way round.
+# and the verification ladder. Above the models: it depends on fullorder and rom, never the
+# other way round.
 add_library(panto_cases
   src/case.cc
   src/load_models.cc
@@ -20,7 +20,7 @@ set_target_properties(panto_cases PROPERTIES EXPORT_NAME cases OUTPUT_NAME panto
 target_include_directories(panto_cases PUBLIC
   $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>
   $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
-target_link_libraries(panto_cases PUBLIC panto::fullorder
+target_link_libraries(panto_cases PUBLIC panto::fullorder panto::rom
                       PRIVATE $<BUILD_INTERFACE:panto_warnings>)
 target_compile_definitions(panto_cases PRIVATE PANTO_VERSION="${PROJECT_VERSION}")
 install(TARGETS panto_cases EXPORT pantoTargets)

@@ -4,6 +4,7 @@
 #                  located contact events, frequency response, cross-model agreement
 #   regression/    the example cases' key numbers against reviewed answer files
 #   cases/         the composition root: load models registered from outside the model layers
+#   rom/           the reduced models against systems with known answers, and their files
 #   cli/           the command line: bad input gives one line, exit 2, no complete-looking output;
 #                  the layers' include directions
 # Every test here runs in the default suite; anything longer than a minute carries the label
@@ -71,6 +72,8 @@ gtest_discover_tests(regression_bitwise_tests TEST_PREFIX "exact." PROPERTIES LA
                      DISCOVERY_TIMEOUT 60)
 
 panto_gtest(cases_tests cases/test_load_model_registry.cc)
+
+panto_gtest(rom_tests rom/test_pod.cc rom/test_dmd.cc)
 
 add_test(NAME cli.bad_input
          COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli/test_bad_input.sh $<TARGET_FILE:panto>

@@ -1,0 +1,15 @@
+# panto::rom — the reduced models: POD of stored fields; exact, optimized (Ceres, variable
+# projection) and bagged DMD; their artefacts on disk. Depends on core only: it reads
+# snapshots.h5 and speaks the load-model vocabulary of panto/core/aero.h, never fullorder.
+add_library(panto_rom
+  src/pod.cc
+  src/dmd.cc
+  src/artefact.cc)
+add_library(panto::rom ALIAS panto_rom)
+set_target_properties(panto_rom PROPERTIES EXPORT_NAME rom OUTPUT_NAME panto_rom)
+target_include_directories(panto_rom PUBLIC
+  $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>
+  $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
+target_link_libraries(panto_rom PUBLIC panto::core PRIVATE Ceres::ceres $<BUILD_INTERFACE:panto_warnings>)
+install(TARGETS panto_rom EXPORT pantoTargets)
+install(DIRECTORY include/ DESTINATION ${CMAKE_INSTALL_INCLUDEDIR})
