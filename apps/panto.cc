@@ -13,9 +13,11 @@
 #include <CLI/CLI.hpp>
 
 #include "panto/cases/case.h"
+#include "panto/cases/excitation_run.h"
 #include "panto/cases/flow_run.h"
 #include "panto/cases/models.h"
 #include "panto/cases/paper_report.h"
+#include "panto/cases/rom_check.h"
 #include "panto/cases/run.h"
 #include "panto/cases/track.h"
 #include "panto/cases/tunnel_run.h"
@@ -26,6 +28,8 @@
 #include "panto/core/threads.h"
 #include "panto/flow/cfd_aero.h"
 #include "panto/flow/flow_case.h"
+#include "panto/rom/import.h"
+#include "panto/rom/surrogate.h"
 
 namespace {
 
@@ -250,6 +254,39 @@ int Flow(const std::string& case_path, const std::vector<std::string>& overrides
   return r.ok() ? 0 : kExitFailure;
 }
 
+// `panto excite`: the case's windowed model under prescribed motion (training runs).
+int Excite(const std::string& case_path, const std::vector<std::string>& overrides,
+           std::string out_dir, bool quiet) {
+  const panto::Case c = LoadAndAnnounce("excite", case_path, overrides, "_excite", quiet, &out_dir);
+  if (!quiet) PrintThreads(0);
+  const panto::ExcitationSummary r = panto::RunExcitation(c, out_dir, /*progress=*/!quiet);
+  std::printf("%s: %ld windows of %.3g s (%s, %s), %.1f s wall\n",
+              r.outcome.ok ? "success" : "FAILED", r.windows, r.window_s, r.kind.c_str(),
+              r.model.c_str(), r.wall_time_s);
+  for (const auto& sig : r.signals)
+    std::printf("  %-22s mean %11.5g  std %11.5g  %s\n", sig.name.c_str(), sig.stats.mean,
+                sig.stats.std, sig.unit.c_str());
+  PrintWarnings(r.warnings);
+  if (!r.outcome.ok) std::fprintf(stderr, "panto: %s\n", r.outcome.failure.c_str());
+  std::printf("wrote %s/\n", out_dir.c_str());
+  return r.outcome.ok ? 0 : kExitFailure;
+}
+
+// `panto rom fit`: the surrogate from snapshot files, with a line per stage and the fit report.
+int RomFit(const std::vector<std::string>& files, const std::string& out,
+           const panto::rom::FitOptions& options) {
+  std::string error;
+  PANTO_CHECK(options.IsValid(&error), "panto rom fit: ", error);
+  const std::vector<panto::rom::TrainingData> runs = panto::rom::ReadTrainingData(files);
+  const panto::rom::Surrogate s = panto::rom::FitSurrogate(runs, options, [](const std::string& l) {
+    std::fprintf(stderr, "rom fit: %s\n", l.c_str());
+  });
+  panto::rom::WriteSurrogate(out, s);
+  std::fputs(panto::rom::DescribeSurrogate(s).c_str(), stdout);
+  std::printf("wrote %s\n", out.c_str());
+  return 0;
+}
+
 int Validate(const std::string& case_path, const std::vector<std::string>& overrides, bool quiet) {
   if (panto::flow::IsFlowCaseFile(case_path)) {
     const panto::flow::FlowCase c = panto::flow::LoadFlowCase(case_path, overrides);
@@ -396,6 +433,57 @@ int main(int argc, char** argv) {
   flow->add_option("--set,-s", overrides, "Override a key: --set flow.time.dt_s=1e-4")->take_all();
   flow->add_flag("--quiet,-q", quiet, "Print only the brief report");
 
+  auto* excite = app.add_subcommand(
+      "excite", "Run a windowed aerodynamic model under prescribed panhead motion (snapshots.h5)");
+  excite->add_option("case", case_path, "Case file with a windowed run.aero_model (cfd)")
+      ->required()
+      ->check(CLI::ExistingFile);
+  excite->add_option("--out,-o", out_dir, "Output directory (default: out/<case name>_excite)");
+  excite->add_option("--set,-s", overrides, "Override a key")->take_all();
+  excite->add_flag("--quiet,-q", quiet, "Print only the brief report");
+
+  auto* rom = app.add_subcommand("rom", "Aerodynamic surrogates: fit, inspect, check");
+  rom->require_subcommand(1);
+  auto* rom_fit = rom->add_subcommand("fit", "Fit a surrogate to full-order snapshot files");
+  std::vector<std::string> rom_inputs;
+  std::string rom_out;
+  panto::rom::FitOptions fit_options;
+  rom_fit->add_option("snapshots", rom_inputs, "snapshots.h5 files (panto run, excite, import)")
+      ->required()
+      ->check(CLI::ExistingFile);
+  rom_fit->add_option("--out,-o", rom_out, "The surrogate file (HDF5)")->required();
+  rom_fit->add_option("--lags", fit_options.lags, "Lag states per input (the motion part)");
+  rom_fit->add_option("--modes", fit_options.shedding_pairs, "Shedding modes per run");
+  rom_fit->add_option("--bagging", fit_options.bagging_members, "Bagged DMD fits per run");
+  rom_fit->add_option("--skip", fit_options.skip_s, "Leading seconds of each run left out");
+  rom_fit->add_option("--seed", fit_options.seed, "Seed of the bagging's subsets");
+  auto* rom_info = rom->add_subcommand("info", "Describe a surrogate file");
+  std::string rom_file;
+  rom_info->add_option("model", rom_file, "The surrogate file")
+      ->required()
+      ->check(CLI::ExistingFile);
+
+  auto* rom_check = rom->add_subcommand(
+      "check", "Rerun full-order runs with a surrogate and compare their statistics");
+  std::vector<std::string> check_dirs;
+  rom_check->add_option("model", rom_file, "The surrogate file")
+      ->required()
+      ->check(CLI::ExistingFile);
+  rom_check->add_option("runs", check_dirs, "Run directories of full-order runs")
+      ->required()
+      ->check(CLI::ExistingDirectory);
+  rom_check->add_option("--out,-o", out_dir, "Where rom_check.json, .md and figures go")
+      ->required();
+
+  auto* snapshots = app.add_subcommand("snapshots", "Snapshot files (training data)");
+  snapshots->require_subcommand(1);
+  auto* import = snapshots->add_subcommand(
+      "import", "Turn a CSV of force histories (docs/file_formats.md) into a snapshots.h5");
+  std::string import_csv, import_name;
+  import->add_option("csv", import_csv, "The CSV file")->required()->check(CLI::ExistingFile);
+  import->add_option("--out,-o", rom_out, "The snapshot file to write")->required();
+  import->add_option("--name", import_name, "Case name in the file (default: the CSV's stem)");
+
   auto* validate = app.add_subcommand("validate", "Check a case file without running it");
   validate->add_option("case", case_path, "Case file (YAML)")->required()->check(CLI::ExistingFile);
   validate->add_option("--set,-s", overrides, "Override a key")->take_all();
@@ -440,6 +528,29 @@ int main(int argc, char** argv) {
     if (track->parsed()) return Track(case_path, overrides, out_dir, quiet);
     if (tunnel->parsed()) return Tunnel(case_path, overrides, out_dir, quiet);
     if (flow->parsed()) return Flow(case_path, overrides, out_dir, quiet);
+    if (rom_fit->parsed()) return RomFit(rom_inputs, rom_out, fit_options);
+    if (import->parsed()) {
+      const std::string name =
+          import_name.empty() ? std::filesystem::path(import_csv).stem().string() : import_name;
+      const panto::SnapshotSet set = panto::rom::ImportSnapshotCsv(import_csv, name);
+      panto::WriteSnapshots(rom_out, set);
+      std::printf("%s: %zu samples, %.4g-%.4g s; wrote %s\n", import_csv.c_str(), set.size(),
+                  set.time_s.front(), set.time_s.back(), rom_out.c_str());
+      return 0;
+    }
+    if (rom_check->parsed()) {
+      const panto::RomCheckSummary r = panto::CheckSurrogate(rom_file, check_dirs, out_dir);
+      std::fputs(panto::RomCheckMarkdown(r).c_str(), stdout);
+      std::printf("%s; wrote %s/rom_check.json\n", r.all_pass() ? "all pass" : "FAILURES",
+                  out_dir.c_str());
+      return r.all_pass() ? 0 : kExitFailure;
+    }
+    if (rom_info->parsed()) {
+      std::fputs(panto::rom::DescribeSurrogate(panto::rom::ReadSurrogate(rom_file)).c_str(),
+                 stdout);
+      return 0;
+    }
+    if (excite->parsed()) return Excite(case_path, overrides, out_dir, quiet);
     if (validate->parsed()) return Validate(case_path, overrides, quiet);
     if (verify->parsed()) return Verify(check_names, out_dir, list_checks);
     if (report->parsed()) return Report(report_dirs, report_file);

@@ -8,6 +8,8 @@ add_library(panto_cases
   src/load_models.cc
   src/models.cc
   src/run.cc
+  src/excitation.cc
+  src/rom_check.cc
   src/summary_json.cc
   src/track.cc
   src/tunnel_run.cc

@@ -25,8 +25,12 @@ function(panto_gtest name)
   # ctest -j runs as many tests at once as there are cores: each takes one thread, so threads
   # times tests never exceed the cores (docs/user_guide.md, "Performance").
   # (PROPERTIES last: words after DISCOVERY_TIMEOUT 60 would be dropped, not set.)
-  gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60
+  # Suites named *Long (a test over a minute) carry the label `long` instead.
+  gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60 TEST_FILTER "-*Long.*"
                        PROPERTIES LABELS "${name}" ENVIRONMENT "${panto_test_environment}")
+  gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60 TEST_FILTER "*Long.*" TEST_PREFIX "long."
+                       PROPERTIES LABELS long TIMEOUT 3600
+                                  ENVIRONMENT "${panto_test_environment}")
 endfunction()
 
 panto_gtest(unit_tests
@@ -73,7 +77,7 @@ gtest_discover_tests(regression_bitwise_tests TEST_PREFIX "exact." PROPERTIES LA
 
 panto_gtest(cases_tests cases/test_load_model_registry.cc)
 
-panto_gtest(rom_tests rom/test_pod.cc rom/test_dmd.cc)
+panto_gtest(rom_tests rom/test_pod.cc rom/test_dmd.cc rom/test_surrogate.cc)
 
 add_test(NAME cli.bad_input
          COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli/test_bad_input.sh $<TARGET_FILE:panto>

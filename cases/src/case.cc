@@ -99,13 +99,14 @@ void BindKeys(KeySchema& schema, CaseOptions* o) {
                  "Parameters of the aerodynamic load models (run.aero_model chooses the model).");
   BindCouplingKeys(schema, &o->coupling);
   o->aero_models.BindKeys(schema);  // each model's keys, under aero and coupling
+  BindKeys(schema, &o->excitation);
   BindOutputKeys(schema, &o->output);
 }
 
 bool CaseOptions::IsValid(std::string* error) const {
   if (!pantograph.IsValid(error) || !catenary.IsValid(error) || !carbody.IsValid(error))
     return false;
-  if (!aero_model_options().IsValid(error)) return false;
+  if (!aero_model_options().IsValid(error) || !excitation.IsValid(error)) return false;
   if (run.inflow == InflowKind::kTunnel && !CheckTrainTunnel(tunnel, train, run.distance_m, error))
     return false;
   if (run.output_dt_s > run.duration_s() / 4) {

@@ -2,6 +2,7 @@
 
 #include "panto/aero/aero_load_model.h"
 #include "panto/flow/cfd_aero.h"
+#include "panto/rom/surrogate.h"
 
 namespace panto {
 
@@ -10,6 +11,7 @@ LoadModelRegistry& LoadModels() {
     LoadModelRegistry r;
     RegisterInstantaneousLoadModels(r);
     flow::RegisterCfdLoadModel(r);
+    rom::RegisterRomLoadModels(r);
     return r;
   }();
   return registry;

@@ -1,5 +1,7 @@
 #include "panto/cases/paper_report.h"
 
+#include "panto/cases/summary_json.h"
+
 #include <algorithm>
 #include <array>
 #include <cmath>
@@ -90,16 +92,8 @@ struct ReportRun {
 // DIR/summary.json of a finished run, and the run placed among the paper's rows.
 ReportRun LoadRun(const std::string& dir, nlohmann::json* summary) {
   const std::string path = (std::filesystem::path(dir) / "summary.json").string();
-  std::ifstream in(path);
-  PANTO_CHECK(in.good(), "report: ", path, ": no such file (give run directories of panto run)");
   nlohmann::json& s = *summary;
-  try {
-    s = nlohmann::json::parse(in);
-  } catch (const std::exception& e) {
-    throw Error(detail::Concat("report: ", path, ": not JSON: ", e.what()));
-  }
-  PANTO_CHECK(s.value("status", "") == "success", "report: ", path, ": status is '",
-              s.value("status", ""), "', not a finished run");
+  s = ReadFinishedRunSummary(dir, "report");
   ReportRun r;
   r.dir = dir;
   r.case_name = s.value("case", "");

@@ -201,25 +201,6 @@ RunResult FailedBeforeThePassage(const Case& c, const RunModels& m, const std::s
   return result;
 }
 
-// snapshots.h5's description of the run it came from.
-void DescribeSnapshots(const Case& c, const WindowedAeroLoadModel& model, SnapshotSet* snap) {
-  const CaseOptions& o = c.options;
-  snap->case_yaml = c.text;
-  snap->case_name = c.name;
-  snap->code_version = PANTO_VERSION;
-  snap->parameters = {{"speed_mps", o.run.speed_mps},
-                      {"distance_m", o.run.distance_m},
-                      {"start_position_m", o.run.start_position_m},
-                      {"in_tunnel", o.run.inflow == InflowKind::kTunnel ? 1.0 : 0.0},
-                      {"tunnel_length_m", o.tunnel.length_m},
-                      {"tunnel_area_m2", o.tunnel.area_m2},
-                      {"tunnel_entrance_m", o.tunnel.entrance_position_m},
-                      {"train_length_m", o.train.length_m},
-                      {"train_area_m2", o.train.area_m2},
-                      {"window_s", o.coupling.driver.window_s}};
-  for (const auto& [name, value] : model.Parameters()) snap->parameters[name] = value;
-}
-
 // The windowed passage (run.aero_model cfd, ...): the model and the pantograph coupled window
 // by window, with snapshots.h5 and checkpoints.
 WindowedPassageSummary RunWindowed(const Case& c, RunModels& m, const PassageModels& models,
@@ -267,6 +248,24 @@ std::optional<PantographInfo> LinkageInfo(const Pantograph& pantograph, const Ca
 }
 
 }  // namespace
+
+void DescribeSnapshots(const Case& c, const WindowedAeroLoadModel& model, SnapshotSet* snap) {
+  const CaseOptions& o = c.options;
+  snap->case_yaml = c.text;
+  snap->case_name = c.name;
+  snap->code_version = PANTO_VERSION;
+  snap->parameters = {{"speed_mps", o.run.speed_mps},
+                      {"distance_m", o.run.distance_m},
+                      {"start_position_m", o.run.start_position_m},
+                      {"in_tunnel", o.run.inflow == InflowKind::kTunnel ? 1.0 : 0.0},
+                      {"tunnel_length_m", o.tunnel.length_m},
+                      {"tunnel_area_m2", o.tunnel.area_m2},
+                      {"tunnel_entrance_m", o.tunnel.entrance_position_m},
+                      {"train_length_m", o.train.length_m},
+                      {"train_area_m2", o.train.area_m2},
+                      {"window_s", o.coupling.driver.window_s}};
+  for (const auto& [name, value] : model.Parameters()) snap->parameters[name] = value;
+}
 
 size_t FirstStatisticsSample(const Case& c, const PassageSeries& series) {
   const double x_first = c.options.run.start_position_m + c.options.run.stats_skip_m;
@@ -352,6 +351,7 @@ RunResult RunCase(const Case& c, const std::string& out_dir, bool progress, bool
   } else {
     result.summary =
         SummarizePassage(c, result.series, SimulatePassage(models, po, &result.series));
+    result.summary.warnings = m.aero.instantaneous->Warnings();
   }
   RunSummary& summary = result.summary;
   summary.carbody_info = m.roof.info;

@@ -1,7 +1,9 @@
 #include "panto/cases/summary_json.h"
 
 #include <filesystem>
+#include <fstream>
 
+#include "panto/core/error.h"
 #include "panto/core/io.h"
 #include "panto/coupling/acceleration.h"
 
@@ -255,6 +257,59 @@ nlohmann::json ToJson(const TunnelRunSummary& s) {
   j["train_area_m2"] = s.train_area_m2;
   if (s.outcome.ok) j.update(TunnelReportJson(s.report));
   j["warnings"] = s.warnings;
+  return j;
+}
+
+nlohmann::json ReadFinishedRunSummary(const std::string& dir, const std::string& command) {
+  const std::string path = (fs::path(dir) / "summary.json").string();
+  std::ifstream in(path);
+  PANTO_CHECK(in.good(), command, ": ", path, ": no such file (give run directories of panto run)");
+  nlohmann::json s;
+  try {
+    s = nlohmann::json::parse(in);
+  } catch (const std::exception& e) {
+    throw Error(detail::Concat(command, ": ", path, ": not JSON: ", e.what()));
+  }
+  PANTO_CHECK(s.value("status", "") == "success", command, ": ", path, ": status is '",
+              s.value("status", ""), "', not a finished run");
+  return s;
+}
+
+nlohmann::json ToJson(const RomCheckSummary& s) {
+  nlohmann::json rows = nlohmann::json::array();
+  for (const RomCheckRow& r : s.rows)
+    rows.push_back({{"run", r.run},
+                    {"quantity", r.quantity},
+                    {"unit", r.unit},
+                    {"full_order", r.full_order},
+                    {"rom", r.rom},
+                    {"error", r.error},
+                    {"error_kind", r.relative ? "relative" : "absolute"},
+                    {"tolerance", r.tolerance},
+                    {"pass", r.pass}});
+  return rows;
+}
+
+nlohmann::json ToJson(const ExcitationSummary& s) {
+  nlohmann::json j;
+  PutIdentity(j, s.id, true);
+  PutOutcome(j, s.outcome);
+  j["aero_model"] = s.model;
+  j["excitation"] = {{"kind", s.kind},
+                     {"duration_s", s.duration_s},
+                     {"window_s", s.window_s},
+                     {"windows", s.windows},
+                     {"speed_mps", s.speed_mps},
+                     {"end_air_speed_mps", s.end_air_speed_mps},
+                     {"frequencies_hz", s.frequencies_hz}};
+  for (const SignalSummary& sig : s.signals) {
+    nlohmann::json stats = StatisticsJson(sig.stats);
+    stats["unit"] = sig.unit;
+    j["signals"][sig.name] = stats;
+  }
+  for (const ModelCounter& k : s.counters) j["model"][k.name] = k.value;
+  j["warnings"] = s.warnings;
+  j["wall_time_s"] = s.wall_time_s;
   return j;
 }
 

@@ -21,6 +21,30 @@ void SnapshotSet::Append(double t_s, const std::map<std::string, double>& in,
   add(&outputs, out);
 }
 
+std::map<std::string, double> WindowInputs(const AeroWindow& w) {
+  constexpr int kStrip = static_cast<int>(AeroBody::kStripSupport);
+  constexpr int kBracket = static_cast<int>(AeroBody::kBracket);
+  return {{"u_rel_mps", w.inflow_end.u_rel_mps},
+          {"p_pa", w.inflow_end.p_pa},
+          {"rho_kgm3", w.inflow_end.rho_kgm3},
+          {"z_strip_support_m", w.end.z_m[kStrip]},
+          {"w_strip_support_mps", w.end.w_mps[kStrip]},
+          {"z_bracket_m", w.end.z_m[kBracket]},
+          {"w_bracket_mps", w.end.w_mps[kBracket]},
+          {"z_roof_m", w.roof_z_end_m},
+          {"w_roof_mps", w.roof_w_end_mps}};
+}
+
+void AppendWindowSample(const AeroWindow& w, const WindowedAeroLoadModel& model, long windows,
+                        SnapshotSet* set) {
+  set->Append(w.t_end_s, WindowInputs(w), model.Outputs());
+  std::vector<float> field = model.Field(windows);
+  if (field.empty()) return;
+  set->field_time_s.push_back(w.t_end_s);
+  set->fields.push_back(std::move(field));
+  if (set->mesh_nodes.empty()) model.FieldMesh(&set->mesh_nodes, &set->mesh_cells);
+}
+
 void SnapshotSet::Truncate(size_t n) {
   if (n >= time_s.size()) return;
   const double t_last = n ? time_s[n - 1] : -1e300;

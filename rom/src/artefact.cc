@@ -6,14 +6,10 @@
 
 namespace panto::rom {
 
-namespace {
-
-std::vector<double> Flat(const Eigen::MatrixXd& m) { return {m.data(), m.data() + m.size()}; }
-
 void WriteMatrix(Hdf5Writer& h5, const std::string& name, const Eigen::MatrixXd& m) {
   h5.WriteScalar(name + "/rows", static_cast<double>(m.rows()));
   h5.WriteScalar(name + "/cols", static_cast<double>(m.cols()));
-  h5.WriteVector(name + "/values", Flat(m));
+  h5.WriteVector(name + "/values", {m.data(), m.data() + m.size()});
 }
 
 Eigen::MatrixXd ReadMatrix(const Hdf5Reader& h5, const std::string& name) {
@@ -39,8 +35,6 @@ Eigen::MatrixXcd ReadComplex(const Hdf5Reader& h5, const std::string& name) {
   m.imag() = im;
   return m;
 }
-
-}  // namespace
 
 void WriteDmd(Hdf5Writer& h5, const std::string& g, const DmdModel& model) {
   h5.WriteString(g + "/kind", "dmd");

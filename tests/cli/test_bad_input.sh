@@ -16,6 +16,7 @@ expect_bad() {
   shift 2
   local out="$work/out_$name"
   if [ "$1" = run ] || [ "$1" = track ] || [ "$1" = tunnel ] || [ "$1" = flow ]; then set -- "$@" --out "$out"; fi
+  [ "$1" = excite ] && out="$work/ex"
   "$panto" "$@" >"$work/stdout" 2>"$work/stderr"
   local rc=$?
   local lines
@@ -190,6 +191,20 @@ expect_bad report_wrong_speed "speed 300 km/h is not one of the paper's" report 
 mkdir -p "$work/run_open_quasi_steady"
 echo '{"status": "success", "speed_kmh": 360, "inflow": "open_air", "aero_model": "quasi_steady", "carbody": "none", "signals": {}}' >"$work/run_open_quasi_steady/summary.json"
 expect_bad report_open_air_row "aero model 'quasi_steady' is none of Table 1's rows" report "$work/run_open_quasi_steady"
+
+# Training runs and surrogates: a model that is not windowed, a band without lines, snapshot
+# files and run directories that are not what the commands need, a CSV with an unknown column.
+expect_bad excite_not_windowed "panto excite needs a windowed model" excite "$src/data/cases/open_air_360_quasi_steady.yaml" --out "$work/ex"
+expect_bad excite_empty_band "excitation.period_s = 0.01: no line (a multiple of 100 Hz)" excite "$src/data/campaign/excite_open.yaml" --set excitation.period_s=0.01 --out "$work/ex"
+expect_bad excite_csv_without_file "excitation.csv_file: required" excite "$src/data/campaign/excite_open.yaml" --set excitation.kind=csv --out "$work/ex"
+echo "not hdf5" >"$work/not.h5"
+expect_bad rom_fit_not_hdf5 "not.h5" rom fit "$work/not.h5" --out "$work/model.h5"
+expect_bad rom_fit_bad_lags "--lags = -1: must be >= 0" rom fit "$work/not.h5" --out "$work/model.h5" --lags -1
+expect_bad rom_info_not_a_model "not.h5" rom info "$work/not.h5"
+expect_bad rom_check_not_a_run "not_a_run/summary.json: no such file" rom check "$src/data/surrogates/default.h5" "$work/not_a_run" --out "$work/check"
+expect_bad rom_file_missing "aero.rom_file = $work/none.h5: $work/none.h5 does not exist" run --set run.aero_model=rom --set aero.rom_file="$work/none.h5"
+printf 'time_s,u_rel_mps,rho_kgm3,w_strip_support_mps,w_bracket_mps,lift_strip_support_n,lift_bracket_n,yaw_rad\n0,100,1.2,0,0,1,1,0\n' >"$work/forces.csv"
+expect_bad import_unknown_column "column 'yaw_rad' is not a snapshot input or output" snapshots import "$work/forces.csv" --out "$work/s.h5"
 
 echo "$passes passed, $failures failed"
 [ "$failures" -eq 0 ]

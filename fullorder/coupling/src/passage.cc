@@ -17,26 +17,29 @@ namespace {
 class PassageOde final : public OdeSystem {
  public:
   PassageOde(const PassageModels& m, const PassageOptions& o)
-      : m_(m), o_(o), n_(m.pantograph->state_size()) {}
+      : m_(m), o_(o), np_(m.pantograph->state_size()), n_(np_ + m.aero->state_size()) {}
 
   int size() const override { return n_; }
+  int pantograph_size() const { return np_; }
   int num_roots() const override { return m_.catenary ? 2 : 0; }
 
   double Position(double t) const { return o_.start_position_m + o_.speed_mps * t; }
 
-  // Everything the outputs need at (t, y), with the current contact mode.
+  // Everything the outputs need at (t, y), with the current contact mode. The load model's own
+  // state, if it has one, follows the pantograph's in y; its rate goes to `aero_rate`.
   struct Point {
     double x, r, r_dot, contact_force;
     RoofMotion roof;
     InflowState inflow;
     AeroForces aero;
   };
-  Point Evaluate(double t, const double* y) const {
+  Point Evaluate(double t, const double* y, double* aero_rate) const {
     Point p;
     p.x = Position(t);
     p.roof = m_.base->At(t, p.x);
     p.inflow = m_.inflow->InflowAt(t);
-    p.aero = m_.aero->Evaluate(t, p.x, m_.pantograph->AeroKinematicsOf(y, p.roof), p.inflow);
+    p.aero = m_.aero->EvaluateWithState(t, p.x, m_.pantograph->AeroKinematicsOf(y, p.roof),
+                                        p.inflow, y + np_, aero_rate);
     p.r = 0.0;
     p.r_dot = 0.0;
     p.contact_force = 0.0;
@@ -51,7 +54,7 @@ class PassageOde final : public OdeSystem {
   // The derivative at (t, y); `point` receives what the outputs record (with the loads that
   // acted, the pantograph's own included).
   void Derivative(double t, const double* y, double* ydot, Point* point) const {
-    *point = Evaluate(t, y);
+    *point = Evaluate(t, y, ydot + np_);
     m_.pantograph->Derivatives(t, y, point->contact_force, &point->aero, point->roof, point->inflow,
                                ydot);
   }
@@ -85,7 +88,7 @@ class PassageOde final : public OdeSystem {
  private:
   const PassageModels& m_;
   const PassageOptions& o_;
-  int n_;
+  int np_, n_;  // the pantograph's unknowns, and all with the load model's
 };
 
 }  // namespace
@@ -208,21 +211,27 @@ PassageIntegrator::PassageIntegrator(const PassageModels& models, const PassageO
   PANTO_ASSERT(options.speed_mps > 0.0 && options.duration_s > 0.0 && options.output_dt_s > 0.0);
   const auto wall_start = std::chrono::steady_clock::now();
   Impl& m = *impl_;
-  const int size = models.pantograph->state_size();
+  const int size = m.ode.size();
+  const int pantograph_size = m.ode.pantograph_size();
 
-  // Initial state: static equilibrium at t = 0 unless given.
+  // Initial state: static equilibrium at t = 0 unless given; then the load model's own state
+  // at rest (unless given too).
   std::vector<double> y0(size, 0.0);
+  const InflowState inflow0 = models.inflow->InflowAt(0.0);
   if (!options.initial_state.empty()) {
-    PANTO_ASSERT(static_cast<int>(options.initial_state.size()) == size);
-    y0 = options.initial_state;
+    const int given = static_cast<int>(options.initial_state.size());
+    PANTO_ASSERT(given == size || given == pantograph_size);
+    std::copy(options.initial_state.begin(), options.initial_state.end(), y0.begin());
+    if (given < size) models.aero->StartState(inflow0, y0.data() + pantograph_size);
   } else {
     const double x0 = options.start_position_m;
     const double k = models.catenary ? models.catenary->Stiffness(x0) : 0.0;
     const double w0 = models.catenary ? models.catenary->Unevenness(x0) : 0.0;
     const RoofMotion roof = models.base->At(0.0, x0);
-    const InflowState inflow = models.inflow->InflowAt(0.0);
-    const AeroForces aero = models.aero->Evaluate(0.0, x0, AeroKinematics{}, inflow);
-    y0 = models.pantograph->StaticState(k, w0, aero, roof, inflow);
+    const AeroForces aero = models.aero->Evaluate(0.0, x0, AeroKinematics{}, inflow0);
+    const std::vector<double> at_rest = models.pantograph->StaticState(k, w0, aero, roof, inflow0);
+    std::copy(at_rest.begin(), at_rest.end(), y0.begin());
+    models.aero->StartState(inflow0, y0.data() + pantograph_size);
   }
   if (models.catenary) {
     const double r0 =

@@ -208,25 +208,7 @@ void ReadCheckpoint(const std::string& path, Coupled* s) {
 }
 
 void AppendSnapshot(const Coupled& s) {
-  const AeroWindow& w = s.aero->accepted_window();
-  s.snapshots->Append(w.t_end_s,
-                      {{"u_rel_mps", w.inflow_end.u_rel_mps},
-                       {"p_pa", w.inflow_end.p_pa},
-                       {"rho_kgm3", w.inflow_end.rho_kgm3},
-                       {"z_strip_support_m", w.end.z_m[kStrip]},
-                       {"w_strip_support_mps", w.end.w_mps[kStrip]},
-                       {"z_bracket_m", w.end.z_m[kBracket]},
-                       {"w_bracket_mps", w.end.w_mps[kBracket]},
-                       {"z_roof_m", w.roof_z_end_m},
-                       {"w_roof_mps", w.roof_w_end_mps}},
-                      s.model->Outputs());
-  std::vector<float> field = s.model->Field(s.window);
-  if (!field.empty()) {
-    s.snapshots->field_time_s.push_back(w.t_end_s);
-    s.snapshots->fields.push_back(std::move(field));
-    if (s.snapshots->mesh_nodes.empty())
-      s.model->FieldMesh(&s.snapshots->mesh_nodes, &s.snapshots->mesh_cells);
-  }
+  AppendWindowSample(s.aero->accepted_window(), *s.model, s.window, s.snapshots);
 }
 
 double SecondsSince(std::chrono::steady_clock::time_point start) {

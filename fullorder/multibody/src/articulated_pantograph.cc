@@ -307,8 +307,10 @@ std::vector<double> ArticulatedPantograph::StaticState(double k, double w0, cons
   Eigen::Vector2d x(alpha_w_, z_w_);
   auto residual = [&](const Eigen::Vector2d& q) {
     const double state[4] = {q(0), q(1), 0.0, 0.0};
-    const double r = StripHeight(state, roof) - w0;
-    const double force = r > 0.0 ? k * r : 0.0;
+    // The wire as a two-sided spring while iterating: the pantograph at rest presses on it (its
+    // uplift), and a start below the wire (r < 0) would otherwise see no force at all and
+    // Newton would follow the uplift out of the linkage's reach.
+    const double force = k * (StripHeight(state, roof) - w0);
     AeroForces loads = aero;
     double d[4];
     RoofMotion still = roof;

@@ -6,6 +6,7 @@
 #include <string>
 #include <vector>
 
+#include "panto/cases/excitation.h"
 #include "panto/catenary/catenary.h"
 #include "panto/core/case_file.h"
 #include "panto/core/cvode.h"
@@ -61,6 +62,7 @@ struct CaseOptions {
   // One options object per registered aerodynamic model (aero.*, coupling.flow_case, ...).
   LoadModelOptionsSet aero_models;
   CouplingCaseOptions coupling;
+  ExcitationOptions excitation;  // `panto excite` only
   OutputOptions output;
 
   CaseOptions();

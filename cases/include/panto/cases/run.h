@@ -36,6 +36,10 @@ RunResult RunCase(const Case& c, const std::string& out_dir, bool progress = fal
 RunSummary SummarizePassage(const Case& c, const PassageSeries& series,
                             const PassageSummary& passage);
 
+// snapshots.h5's description of the run it came from: the case as written, its name, the code
+// version and /meta/parameters (speed, tunnel and train sizes, the window, the model's own).
+void DescribeSnapshots(const Case& c, const WindowedAeroLoadModel& model, SnapshotSet* set);
+
 // The first sample that counts for statistics and spectra (run.stats_skip_m).
 size_t FirstStatisticsSample(const Case& c, const PassageSeries& series);
 

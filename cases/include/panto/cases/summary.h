@@ -206,4 +206,37 @@ struct FlowRunSummary {
   double wall_time_s = 0;
 };
 
+// What a forced run reports (summary.json): the motion, the model's counters and each body's
+// lift statistics over the run after the ramp.
+struct ExcitationSummary {
+  CaseIdentity id;
+  Outcome outcome;
+  std::string model, kind;
+  double duration_s = 0, window_s = 0, speed_mps = 0, end_air_speed_mps = 0;
+  std::vector<double> frequencies_hz;
+  long windows = 0;
+  std::vector<SignalSummary> signals;  // strip/bracket displacement, velocity, lifts
+  std::vector<ModelCounter> counters;
+  std::vector<std::string> warnings;
+  double wall_time_s = 0;
+};
+
+// `panto rom check` (panto/cases/rom_check.h): one compared statistic.
+struct RomCheckRow {
+  std::string run, quantity, unit;
+  double full_order = 0, rom = 0;
+  double error = 0;      // |rom - full_order| relative to |full_order|, or in `unit` if absolute
+  double tolerance = 0;  // on the same scale as error
+  bool relative = true;
+  bool pass = false;
+};
+
+struct RomCheckSummary {
+  std::string model;
+  std::vector<std::string> runs;  // the run directories, in order
+  std::vector<RomCheckRow> rows;
+  std::vector<std::string> warnings;  // the surrogate's (out of its range, ...)
+  bool all_pass() const;
+};
+
 }  // namespace panto

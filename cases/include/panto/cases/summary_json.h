@@ -14,11 +14,20 @@ nlohmann::json ToJson(const RunSummary& s);
 nlohmann::json ToJson(const TrackSummary& s);
 nlohmann::json ToJson(const TunnelRunSummary& s);
 nlohmann::json ToJson(const FlowRunSummary& s);
+nlohmann::json ToJson(const ExcitationSummary& s);
+// rom_check.json: a list of {run, quantity, unit, full_order, rom, error, error_kind,
+// tolerance, pass}.
+nlohmann::json ToJson(const RomCheckSummary& s);
 
 // The run-directory protocol shared by `panto run`, `track`, `tunnel` and `flow`: Open
 // (core/io.h: OpenRunDirectory) creates the directory and removes any old summary.json (a stale
 // summary would vouch for a run that did not finish); Close writes the case as read to
 // case.yaml and, last, the summary.
+// DIR/summary.json of a finished run (status success), for the commands that read runs back
+// (report, rom check). Throws panto::Error "COMMAND: PATH: ..." when it is missing, not JSON or
+// of a failed run.
+nlohmann::json ReadFinishedRunSummary(const std::string& dir, const std::string& command);
+
 void CloseRunDirectory(const std::string& dir, const std::string& case_text,
                        const nlohmann::json& summary);
 

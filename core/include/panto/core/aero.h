@@ -70,8 +70,27 @@ class AeroLoadModel {
   virtual ~AeroLoadModel() = default;
   virtual std::string name() const = 0;
   // Forces at time t (and strip position x along the line) for the given body motion and inflow.
+  // A model with a state (below) answers for its state at rest: what the pantograph's static
+  // equilibrium at t = 0 is computed under.
   virtual AeroForces Evaluate(double t_s, double x_m, const AeroKinematics& kinematics,
                               const InflowState& inflow) const = 0;
+
+  // A model with a state of its own (a reduced model's lags and its shedding's phase): the
+  // integrator carries `state_size()` more unknowns after the pantograph's and advances them
+  // with it, so the model's dynamics cost no coupling window either. The state must be
+  // bounded for bounded motion (the model is stable by construction).
+  virtual int state_size() const { return 0; }
+  // The state at t = 0 for the bodies at rest in the inflow of t = 0.
+  virtual void StartState(const InflowState& /*inflow*/, double* /*state*/) const {}
+  // Forces and the state's rate at (t, state); must not allocate. The default is Evaluate.
+  virtual AeroForces EvaluateWithState(double t_s, double x_m, const AeroKinematics& kinematics,
+                                       const InflowState& inflow, const double* /*state*/,
+                                       double* /*state_rate*/) const {
+    return Evaluate(t_s, x_m, kinematics, inflow);
+  }
+  // What the user should know of the run, one line each (an air speed outside a trained
+  // range); asked once the passage has ended.
+  virtual std::vector<std::string> Warnings() const { return {}; }
 };
 
 // A coupling window for the models whose forces come from advancing a state of their own (a

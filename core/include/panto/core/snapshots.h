@@ -20,6 +20,8 @@
 #include <string>
 #include <vector>
 
+#include "panto/core/aero.h"
+
 namespace panto {
 
 class Hdf5Writer;
@@ -44,6 +46,16 @@ struct SnapshotSet {
   // Drops the samples after the first `n` (and the fields after them).
   void Truncate(size_t n);
 };
+
+// The inputs of a window's end by their snapshot names (u_rel_mps, p_pa, rho_kgm3,
+// z_strip_support_m, w_strip_support_mps, z_bracket_m, w_bracket_mps, z_roof_m, w_roof_mps):
+// the one list a coupled run, a run with prescribed motion and a reduced model all read.
+std::map<std::string, double> WindowInputs(const AeroWindow& window);
+// Appends the sample of an accepted window: its inputs, the model's outputs and, when the
+// model stores one then, its field (and the mesh, with the first field). `windows` counts the
+// accepted windows so far.
+void AppendWindowSample(const AeroWindow& window, const WindowedAeroLoadModel& model, long windows,
+                        SnapshotSet* set);
 
 // Writes the set atomically (temporary name, then rename). Throws panto::Error naming the file.
 void WriteSnapshots(const std::string& path, const SnapshotSet& set);

@@ -11,6 +11,13 @@
 
 namespace panto::rom {
 
+// A real matrix (its sizes and its values, column-major) under `name`; a complex one as its real
+// and imaginary parts. Read throws panto::Error naming the file and the dataset.
+void WriteMatrix(Hdf5Writer& h5, const std::string& name, const Eigen::MatrixXd& m);
+Eigen::MatrixXd ReadMatrix(const Hdf5Reader& h5, const std::string& name);
+void WriteComplex(Hdf5Writer& h5, const std::string& name, const Eigen::MatrixXcd& m);
+Eigen::MatrixXcd ReadComplex(const Hdf5Reader& h5, const std::string& name);
+
 void WriteDmd(Hdf5Writer& h5, const std::string& group, const DmdModel& model);
 // Throws panto::Error naming the file and the dataset for a missing or inconsistent one.
 DmdModel ReadDmd(const Hdf5Reader& h5, const std::string& group);

@@ -1,0 +1,27 @@
+// `panto rom check`: a surrogate against the full-order runs it should reproduce. Each run
+// directory's case is rerun with `run.aero_model: rom` (same case file, same overrides, same
+// seed) and the statistics the surrogate is for are compared with the full order's, each with
+// its tolerance (docs/rom.md): the contact force's mean (3 %), std, max and min (10 %), each
+// body's mean lift (5 % or 10 N, the larger) and std (15 %), the strip displacement's std
+// (10 %) and the dominant frequencies of the lifts and the contact force (3 %).
+#pragma once
+
+#include <string>
+#include <vector>
+
+#include "panto/cases/summary.h"
+
+namespace panto {
+
+// Reruns and compares; writes into `out_dir` one folder per run (the surrogate's run
+// directory), the overlay figures (<run>_overlay.png: contact force and lifts along the line,
+// their PSDs), rom_check.json and rom_check.md. Throws panto::Error for a directory that is not
+// a finished panto run (no summary.json, no timeseries.csv, a failed run).
+RomCheckSummary CheckSurrogate(const std::string& model_file,
+                               const std::vector<std::string>& run_dirs,
+                               const std::string& out_dir);
+
+// The report as Markdown (a table per run).
+std::string RomCheckMarkdown(const RomCheckSummary& s);
+
+}  // namespace panto

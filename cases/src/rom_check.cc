@@ -1,0 +1,241 @@
+#include "panto/cases/rom_check.h"
+
+#include <cmath>
+#include <cstdio>
+#include <filesystem>
+#include <span>
+
+#include <nlohmann/json.hpp>
+
+#include "panto/cases/case.h"
+#include "panto/cases/run.h"
+#include "panto/cases/summary_json.h"
+#include "panto/core/error.h"
+#include "panto/core/io.h"
+#include "panto/core/plot.h"
+#include "panto/core/spectrum.h"
+
+namespace fs = std::filesystem;
+
+namespace panto {
+
+namespace {
+
+// The quantities compared, each with its tolerance (docs/rom.md). An absolute floor makes a
+// mean lift near zero comparable: 5 % or 10 N, whichever is larger.
+struct Quantity {
+  const char* signal;  // summary.json's signal
+  const char* stat;    // max, min, mean, std
+  double relative;     // tolerance, fraction
+  double floor;        // absolute tolerance, in the signal's unit (0: none)
+};
+constexpr Quantity kQuantities[] = {
+    {"contact_force", "mean", 0.03, 0},       {"contact_force", "std", 0.10, 0},
+    {"contact_force", "max", 0.10, 0},        {"contact_force", "min", 0.10, 0},
+    {"lift_strip_support", "mean", 0.05, 10}, {"lift_strip_support", "std", 0.15, 0},
+    {"lift_bracket", "mean", 0.05, 10},       {"lift_bracket", "std", 0.15, 0},
+    {"strip_displacement", "std", 0.10, 0},
+};
+
+// The dominant frequencies compared (3 %): a lift's peak above 50 Hz (its shedding), the contact
+// force's anywhere (the span's passing and the pantograph's modes).
+struct Peak {
+  const char* column;
+  double f_min_hz;
+};
+constexpr Peak kPeaks[] = {
+    {"lift_strip_support_n", 50.0}, {"lift_bracket_n", 50.0}, {"contact_force_n", 0.5}};
+constexpr double kFrequencyTolerance = 0.03;
+
+double Stat(const Statistics& s, const std::string& stat) {
+  if (stat == "max") return s.max;
+  if (stat == "min") return s.min;
+  if (stat == "mean") return s.mean;
+  return s.std;
+}
+
+// The highest peak of a column above f_min over the statistics stretch (Welch, segments of a
+// third of the stretch, half overlap).
+double PeakHz(const std::vector<double>& x, size_t first, double dt, double f_min) {
+  const std::span<const double> tail = std::span<const double>(x).subspan(first);
+  if (tail.size() < 16) return 0;
+  WelchOptions w;
+  w.segment_s = static_cast<double>(tail.size()) * dt / 3.0;
+  const std::vector<double> f = DominantFrequencies(WelchPsd(tail, dt, w), f_min, 1);
+  return f.empty() ? 0.0 : f.front();
+}
+
+size_t FirstSample(const std::vector<double>& position, double from_m) {
+  size_t i = 0;
+  while (i + 1 < position.size() && position[i] < from_m - 1e-9) ++i;
+  return i;
+}
+
+// The case of a run directory, with the surrogate in place of its aerodynamic model.
+Case RomCaseOf(const std::string& dir, const nlohmann::json& summary, const std::string& model) {
+  std::vector<std::string> overrides = summary.value("overrides", std::vector<std::string>{});
+  overrides.push_back("run.aero_model=rom");
+  overrides.push_back("aero.rom_file=" + fs::absolute(model).string());
+  overrides.push_back("output.figures=false");
+  const std::string source = summary.value("source", "");
+  std::error_code ec;
+  if (!source.empty() && fs::is_regular_file(source, ec)) return LoadCase(source, overrides);
+  if (source.find("(built in)") != std::string::npos) return LoadCase("", overrides);
+  // The case as the run read it (a moved run directory).
+  return LoadCase((fs::path(dir) / "case.yaml").string(), overrides);
+}
+
+void AddRow(RomCheckSummary* s, const std::string& run, std::string quantity, std::string unit,
+            double full, double rom, double relative, double floor) {
+  RomCheckRow r;
+  r.run = run;
+  r.quantity = std::move(quantity);
+  r.unit = std::move(unit);
+  r.full_order = full;
+  r.rom = rom;
+  const double diff = std::abs(rom - full);
+  // Relative unless the absolute floor is the larger tolerance.
+  if (floor > relative * std::abs(full)) {
+    r.relative = false;
+    r.error = diff;
+    r.tolerance = floor;
+  } else {
+    r.error = std::abs(full) > 0 ? diff / std::abs(full) : diff;
+    r.tolerance = relative;
+  }
+  r.pass = r.error <= r.tolerance;
+  s->rows.push_back(r);
+}
+
+void Overlay(const std::string& out_dir, const std::string& name, const std::string& full_dir,
+             const std::string& rom_dir, std::vector<std::string>* warnings) {
+  const std::string full_ts = fs::absolute(fs::path(full_dir) / "timeseries.csv").string();
+  const std::string rom_ts = fs::absolute(fs::path(rom_dir) / "timeseries.csv").string();
+  const std::string full_psd = fs::absolute(fs::path(full_dir) / "psd.csv").string();
+  const std::string rom_psd = fs::absolute(fs::path(rom_dir) / "psd.csv").string();
+  auto along = [&](const char* title, const char* label, const char* column) {
+    return PlotPanel{std::string(title) + " (" + name + ")",
+                     "position along the line (m)",
+                     label,
+                     false,
+                     false,
+                     {{full_ts, "position_m", column, "full order"},
+                      {rom_ts, "position_m", column, "surrogate"}}};
+  };
+  auto psd = [&](const char* title, const char* label, const char* column) {
+    return PlotPanel{title,
+                     "frequency (Hz)",
+                     label,
+                     true,
+                     true,
+                     {{full_psd, "frequency_hz", column, "full order"},
+                      {rom_psd, "frequency_hz", column, "surrogate"}}};
+  };
+  std::vector<PlotPanel> panels = {
+      along("contact force", "F_n (N)", "contact_force_n"),
+      along("lift on strip+support", "lift (N)", "lift_strip_support_n"),
+      along("lift on bracket", "lift (N)", "lift_bracket_n")};
+  if (fs::exists(full_psd) && fs::exists(rom_psd)) {
+    panels.push_back(psd("PSD of the contact force", "N^2/Hz", "contact_force_n2_per_hz"));
+    panels.push_back(psd("PSD of the panhead's lift", "N^2/Hz", "lift_panhead_n2_per_hz"));
+  }
+  const std::string problem =
+      PlotPng((fs::path(out_dir) / (name + "_overlay.png")).string(), panels);
+  if (!problem.empty())
+    warnings->push_back("figure " + name + "_overlay.png not written: " + problem);
+}
+
+}  // namespace
+
+bool RomCheckSummary::all_pass() const {
+  for (const RomCheckRow& r : rows)
+    if (!r.pass) return false;
+  return !rows.empty();
+}
+
+RomCheckSummary CheckSurrogate(const std::string& model, const std::vector<std::string>& dirs,
+                               const std::string& out_dir) {
+  PANTO_CHECK(!dirs.empty(), "rom check: no run directories given");
+  RomCheckSummary s;
+  s.model = model;
+  // Everything read and refused before anything is run.
+  std::vector<nlohmann::json> summaries;
+  std::vector<Case> cases;
+  for (const std::string& dir : dirs) {
+    summaries.push_back(ReadFinishedRunSummary(dir, "rom check"));
+    PANTO_CHECK(fs::exists(fs::path(dir) / "timeseries.csv"), "rom check: ", dir,
+                ": no timeseries.csv (give run directories of panto run)");
+    cases.push_back(RomCaseOf(dir, summaries.back(), model));
+  }
+  OpenRunDirectory(out_dir);
+  for (size_t k = 0; k < dirs.size(); ++k) {
+    const std::string& dir = dirs[k];
+    const nlohmann::json& full = summaries[k];
+    const std::string name = full.value("case", fs::path(dir).filename().string());
+    s.runs.push_back(dir);
+    const std::string rom_dir = (fs::path(out_dir) / name).string();
+    const RunResult rom = RunCase(cases[k], rom_dir);
+    PANTO_CHECK(rom.summary.ok(), "rom check: the surrogate's run of ", name,
+                " failed: ", rom.summary.outcome.failure);
+    for (const std::string& w : rom.summary.warnings) s.warnings.push_back(name + ": " + w);
+    for (const Quantity& q : kQuantities) {
+      const SignalSummary* r = rom.summary.Signal(q.signal);
+      const nlohmann::json& f = full["signals"][q.signal];
+      PANTO_CHECK(r && f.contains(q.stat), "rom check: ", dir, "/summary.json: no ", q.signal, ".",
+                  q.stat);
+      AddRow(&s, name, std::string(q.signal) + "." + q.stat, r->unit, f[q.stat].get<double>(),
+             Stat(r->stats, q.stat), q.relative, q.floor);
+    }
+    const std::string ts = (fs::path(dir) / "timeseries.csv").string();
+    const Table table = ReadCsv(ts);
+    const double from_m = full.value("statistics_from_m", 0.0);
+    const std::vector<double>& position = table.Column("position_m", ts);
+    const size_t first_full = FirstSample(position, from_m);
+    const size_t first_rom = FirstSample(rom.series.position_m, from_m);
+    const double dt = cases[k].options.run.output_dt_s;
+    PassageSeries series = rom.series;
+    for (const Peak& p : kPeaks) {
+      std::vector<double>* rom_column = nullptr;
+      for (const auto& c : series.Columns())
+        if (p.column == std::string(c.name)) rom_column = c.values;
+      PANTO_ASSERT(rom_column);
+      AddRow(&s, name, std::string("peak_frequency.") + p.column, "Hz",
+             PeakHz(table.Column(p.column, ts), first_full, dt, p.f_min_hz),
+             PeakHz(*rom_column, first_rom, dt, p.f_min_hz), kFrequencyTolerance, 0);
+    }
+    Overlay(out_dir, name, dir, rom_dir, &s.warnings);
+  }
+  WriteTextFileAtomic((fs::path(out_dir) / "rom_check.md").string(), RomCheckMarkdown(s));
+  WriteJsonAtomic((fs::path(out_dir) / "rom_check.json").string(), ToJson(s));
+  return s;
+}
+
+std::string RomCheckMarkdown(const RomCheckSummary& s) {
+  std::string md = "# The surrogate against the full order\n\nSurrogate: `" + s.model +
+                   "`. Each run's case rerun with `run.aero_model: rom` (`panto rom check`); " +
+                   "errors relative to the full order's value unless marked N (absolute).\n";
+  std::string run;
+  char line[512];
+  for (const RomCheckRow& r : s.rows) {
+    if (r.run != run) {
+      run = r.run;
+      md += "\n## " + run +
+            "\n\n| quantity | full order | surrogate | error | tolerance | pass |\n"
+            "|---|---|---|---|---|---|\n";
+    }
+    if (r.relative)
+      std::snprintf(line, sizeof line, "| %s (%s) | %.5g | %.5g | %.1f %% | %.0f %% | %s |\n",
+                    r.quantity.c_str(), r.unit.c_str(), r.full_order, r.rom, 100 * r.error,
+                    100 * r.tolerance, r.pass ? "yes" : "**no**");
+    else
+      std::snprintf(line, sizeof line, "| %s (%s) | %.5g | %.5g | %.1f N | %.0f N | %s |\n",
+                    r.quantity.c_str(), r.unit.c_str(), r.full_order, r.rom, r.error, r.tolerance,
+                    r.pass ? "yes" : "**no**");
+    md += line;
+  }
+  for (const std::string& w : s.warnings) md += "\n- warning: " + w;
+  md += "\n";
+  return md;
+}
+
+}  // namespace panto

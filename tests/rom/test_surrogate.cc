@@ -1,0 +1,397 @@
+// The input-output surrogate (panto/rom/surrogate.h) against a system with a known answer, its
+// file, its refusal of snapshots it does not know, and its closed loop with the pantograph.
+#include <cmath>
+#include <cstdlib>
+#include <filesystem>
+#include <numbers>
+#include <random>
+
+#include <gtest/gtest.h>
+
+#include "panto/cases/case.h"
+#include "panto/cases/models.h"
+#include "panto/cases/run.h"
+#include "panto/core/error.h"
+#include "panto/core/io.h"
+#include "panto/core/snapshots.h"
+#include "panto/coupling/passage.h"
+#include "panto/rom/import.h"
+#include "panto/rom/surrogate.h"
+
+namespace fs = std::filesystem;
+using panto::rom::Surrogate;
+
+namespace {
+
+constexpr double kPi = std::numbers::pi;
+
+// The known system, non-dimensional (panto/rom/surrogate.h): one lag per input.
+struct Truth {
+  double mean[2] = {-0.02, 0.04};
+  double direct[2][2] = {{-0.30, 0.10}, {0.05, -0.20}};  // body x input
+  double beta = 0.5;                                     // per metre of air
+  double lag[2][2] = {{0.20, -0.05}, {0.02, 0.10}};      // body x input
+  double omega[2] = {18.0, 9.5};                         // rad per metre of air
+  std::complex<double> amplitude[2][2] = {{{0.020, 0.010}, {0.008, -0.004}},
+                                          {{-0.006, 0.012}, {0.015, 0.0}}};  // body x mode
+};
+
+// A training run of the known system at air speed u: the bodies' velocities are multisines
+// (2-40 Hz), the lags integrated by RK4 on a grid ten times finer than the samples.
+panto::SnapshotSet SyntheticRun(const Truth& k, double u, double duration, unsigned seed,
+                                double noise) {
+  const double dt = 1e-4, rho = 1.225, q = 0.5 * rho * u * u;
+  std::mt19937 draw(seed);
+  std::uniform_real_distribution<double> phase(0, 2 * kPi);
+  std::normal_distribution<double> gauss(0, 1);
+  double ph[2][20];
+  for (auto& body : ph)
+    for (double& p : body) p = phase(draw);
+  auto velocity = [&](int i, double t) {
+    double w = 0;
+    for (int line = 0; line < 20; ++line)
+      w += 0.5 * std::sqrt(2.0 / 20) * std::cos(2 * kPi * 2.0 * (line + 1) * t + ph[i][line]);
+    return w;
+  };
+  panto::SnapshotSet s;
+  s.case_name = "synthetic_" + std::to_string(static_cast<int>(u));
+  s.case_yaml = "synthetic: " + std::to_string(u) + "\n";
+  s.code_version = "test";
+  double x[2] = {velocity(0, 0) / u, velocity(1, 0) / u};  // lags at rest on their inputs
+  const int n = static_cast<int>(std::lround(duration / dt));
+  for (int m = 0; m <= n; ++m) {
+    const double t = m * dt, air = u * t;
+    if (m > 0) {
+      const int sub = 10;
+      const double h = dt / sub;
+      for (int j = 0; j < sub; ++j) {
+        const double t0 = (m - 1) * dt + j * h;
+        for (int i = 0; i < 2; ++i) {
+          auto f = [&](double tt, double xx) { return u * k.beta * (velocity(i, tt) / u - xx); };
+          const double k1 = f(t0, x[i]), k2 = f(t0 + h / 2, x[i] + h / 2 * k1),
+                       k3 = f(t0 + h / 2, x[i] + h / 2 * k2), k4 = f(t0 + h, x[i] + h * k3);
+          x[i] += h / 6 * (k1 + 2 * k2 + 2 * k3 + k4);
+        }
+      }
+    }
+    double lift[2];
+    for (int b = 0; b < 2; ++b) {
+      double c = k.mean[b];
+      for (int i = 0; i < 2; ++i) c += k.direct[b][i] * velocity(i, t) / u + k.lag[b][i] * x[i];
+      for (int mode = 0; mode < 2; ++mode)
+        c += 2 * std::real(k.amplitude[b][mode] *
+                           std::exp(std::complex<double>(0, k.omega[mode] * air)));
+      lift[b] = q * c + noise * gauss(draw);
+    }
+    s.Append(t,
+             {{"u_rel_mps", u},
+              {"p_pa", 101325},
+              {"rho_kgm3", rho},
+              {"z_strip_support_m", 0},
+              {"w_strip_support_mps", velocity(0, t)},
+              {"z_bracket_m", 0},
+              {"w_bracket_mps", velocity(1, t)},
+              {"z_roof_m", 0},
+              {"w_roof_mps", 0}},
+             {{"lift_strip_support_n", lift[0]},
+              {"lift_bracket_n", lift[1]},
+              {"lift_panhead_n", lift[0] + lift[1]}});
+  }
+  return s;
+}
+
+panto::rom::FitOptions KnownOptions() {
+  panto::rom::FitOptions o;
+  o.lags = 1;
+  o.shedding_pairs = 2;
+  o.bagging_members = 4;
+  o.skip_s = 0.0;
+  return o;
+}
+
+Surrogate FitKnown(double noise, std::vector<double> speeds = {80.0, 120.0}) {
+  const Truth truth;
+  std::vector<panto::rom::TrainingData> runs;
+  for (double u : speeds) runs.push_back({"synthetic", SyntheticRun(truth, u, 0.3, 7, noise)});
+  return panto::rom::FitSurrogate(runs, KnownOptions());
+}
+
+}  // namespace
+
+TEST(Surrogate, RecoversAKnownInputOutputSystemOnCleanData) {
+  const Truth k;
+  const Surrogate s = FitKnown(0.0);
+  ASSERT_EQ(s.points.size(), 2u);
+  ASSERT_EQ(s.lags(), 1);
+  EXPECT_NEAR(s.lag_rates(0), k.beta, 1e-3 * k.beta);
+  for (const auto& p : s.points) {
+    for (int b = 0; b < 2; ++b) {
+      EXPECT_NEAR(p.mean_m2(b), k.mean[b], 1e-5) << "body " << b << " at " << p.air_speed_mps;
+      for (int i = 0; i < 2; ++i) {
+        EXPECT_NEAR(p.direct_m2(b, i), k.direct[b][i], 2e-3) << b << i;
+        EXPECT_NEAR(p.lag_m2(b, i), k.lag[b][i], 2e-3) << b << i;
+      }
+    }
+    ASSERT_EQ(p.shedding_omega.size(), 2);
+    std::vector<double> omega = {p.shedding_omega(0), p.shedding_omega(1)};
+    std::sort(omega.begin(), omega.end());
+    EXPECT_NEAR(omega[0], k.omega[1], 1e-6 * k.omega[1]);
+    EXPECT_NEAR(omega[1], k.omega[0], 1e-6 * k.omega[0]);
+    // Each body's shedding amplitude: the modes' total RMS equals the truth's.
+    for (int b = 0; b < 2; ++b) {
+      const double truth_rms =
+          std::sqrt(2 * (std::norm(k.amplitude[b][0]) + std::norm(k.amplitude[b][1])));
+      // Scaled to the record's variance, which differs from the modes' ensemble variance by
+      // their cross terms over a finite record (0.3 % here).
+      EXPECT_NEAR(std::sqrt(2 * p.shedding_amplitude_m2.row(b).squaredNorm()), truth_rms,
+                  1e-2 * truth_rms);
+    }
+  }
+}
+
+TEST(Surrogate, WithNoiseTheMotionPartIsEstimatedWithoutTheSheddingsBias) {
+  // White noise of 2 N on lifts whose motion part is about 12 N and whose shedding is about
+  // 200 N: the errors are statistical (they grow in proportion to the noise: 2 % in the lag
+  // rate at 1 N, 8 % at 3 N, 60 % at 12 N on this record), not the shedding's leakage.
+  const Truth k;
+  const Surrogate s = FitKnown(2.0);
+  EXPECT_NEAR(s.lag_rates(0), k.beta, 0.1 * k.beta);
+  for (const auto& p : s.points)
+    for (int b = 0; b < 2; ++b) {
+      EXPECT_NEAR(p.mean_m2(b), k.mean[b], 1e-3);
+      for (int i = 0; i < 2; ++i) {
+        EXPECT_NEAR(p.direct_m2(b, i), k.direct[b][i], 0.01);
+        EXPECT_NEAR(p.direct_m2(b, i) + p.lag_m2(b, i), k.direct[b][i] + k.lag[b][i], 0.02);
+      }
+    }
+}
+
+TEST(Surrogate, InterpolatesBetweenSpeedsAndWarnsOutsideTheirRange) {
+  const Truth k;
+  const panto::rom::SurrogateLoadModel model(FitKnown(0.0));
+  panto::InflowState air;
+  air.u_rel_mps = 100;
+  const panto::AeroForces f = model.Evaluate(0, 0, {}, air);
+  EXPECT_NEAR(f[panto::AeroBody::kStripSupport], air.DynamicPressure() * k.mean[0],
+              1e-4 * air.DynamicPressure() * std::abs(k.mean[0]));
+  EXPECT_TRUE(model.Warnings().empty());
+  air.u_rel_mps = 150;
+  model.Evaluate(0, 0, {}, air);
+  ASSERT_EQ(model.Warnings().size(), 1u);
+  EXPECT_NE(model.Warnings()[0].find("30 m/s above"), std::string::npos) << model.Warnings()[0];
+}
+
+TEST(Surrogate, FileRoundTripIsBitForBit) {
+  const Surrogate s = FitKnown(0.0);
+  const std::string path = (fs::temp_directory_path() / "panto_surrogate_roundtrip.h5").string();
+  panto::rom::WriteSurrogate(path, s);
+  const Surrogate r = panto::rom::ReadSurrogate(path);
+  EXPECT_EQ(r.lag_rates, s.lag_rates);
+  ASSERT_EQ(r.points.size(), s.points.size());
+  for (size_t i = 0; i < s.points.size(); ++i) {
+    const auto &a = s.points[i], &b = r.points[i];
+    EXPECT_EQ(a.air_speed_mps, b.air_speed_mps);
+    EXPECT_EQ(a.mean_m2, b.mean_m2);
+    EXPECT_EQ(a.direct_m2, b.direct_m2);
+    EXPECT_EQ(a.lag_m2, b.lag_m2);
+    EXPECT_EQ(a.shedding_omega, b.shedding_omega);
+    EXPECT_EQ(a.shedding_omega_std, b.shedding_omega_std);
+    EXPECT_EQ(a.shedding_amplitude_m2, b.shedding_amplitude_m2);
+    EXPECT_EQ(a.motion_explained, b.motion_explained);
+  }
+  ASSERT_EQ(r.runs.size(), s.runs.size());
+  EXPECT_EQ(r.runs[0].case_hash, s.runs[0].case_hash);
+  EXPECT_EQ(r.runs[1].case_name, "synthetic_120");
+  fs::remove(path);
+}
+
+TEST(Surrogate, RefusesSnapshotsWithNamesItDoesNotKnow) {
+  const Truth k;
+  const std::string path = (fs::temp_directory_path() / "panto_surrogate_unknown.h5").string();
+  panto::SnapshotSet s = SyntheticRun(k, 100, 0.02, 1, 0);
+  s.inputs["pitch_rad"] = std::vector<double>(s.size(), 0.0);
+  panto::WriteSnapshots(path, s);
+  try {
+    panto::rom::ReadTrainingData({path});
+    FAIL() << "an unknown input was accepted";
+  } catch (const panto::Error& e) {
+    EXPECT_NE(std::string(e.what()).find("input 'pitch_rad' is not one the surrogate knows"),
+              std::string::npos)
+        << e.what();
+  }
+  s = SyntheticRun(k, 100, 0.02, 1, 0);
+  s.outputs.erase("lift_bracket_n");
+  panto::WriteSnapshots(path, s);
+  EXPECT_THROW(panto::rom::ReadTrainingData({path}), panto::Error);
+  fs::remove(path);
+}
+
+TEST(Surrogate, ImportedCsvTrainsLikeTheSnapshotItCameFrom) {
+  const Truth k;
+  const panto::SnapshotSet s = SyntheticRun(k, 100, 0.3, 3, 0);
+  panto::Table t;
+  t.Add("time_s", s.time_s);
+  for (const char* name : {"u_rel_mps", "rho_kgm3", "w_strip_support_mps", "w_bracket_mps"})
+    t.Add(name, s.inputs.at(name));
+  for (const char* name : {"lift_strip_support_n", "lift_bracket_n"})
+    t.Add(name, s.outputs.at(name));
+  const std::string csv = (fs::temp_directory_path() / "panto_import.csv").string();
+  panto::WriteCsvAtomic(csv, t);
+  const panto::SnapshotSet imported = panto::rom::ImportSnapshotCsv(csv, "imported");
+  ASSERT_EQ(imported.size(), s.size());
+  const Surrogate a = panto::rom::FitSurrogate({{"direct", s}}, KnownOptions());
+  const Surrogate b = panto::rom::FitSurrogate({{"imported", imported}}, KnownOptions());
+  // The CSV keeps ten significant digits: the fits agree to about that.
+  EXPECT_NEAR(a.lag_rates(0), b.lag_rates(0), 1e-6 * a.lag_rates(0));
+  EXPECT_NEAR(a.points[0].mean_m2(0), b.points[0].mean_m2(0), 1e-8);
+  t.Add("yaw_rad", std::vector<double>(t.rows(), 0.0));
+  panto::WriteCsvAtomic(csv, t);
+  EXPECT_THROW(panto::rom::ImportSnapshotCsv(csv, "bad"), panto::Error);
+  fs::remove(csv);
+}
+
+// ---- the closed loop: the surrogate's state integrated with the pantograph on the catenary
+
+namespace {
+
+// Roof motion of random sines (0.5-20 Hz, up to 5 mm).
+class RandomRoof final : public panto::BaseExcitation {
+ public:
+  explicit RandomRoof(std::mt19937& draw) {
+    std::uniform_real_distribution<double> f(0.5, 20), a(0, 0.005), p(0, 2 * kPi);
+    for (int k = 0; k < 3; ++k) lines_.push_back({2 * kPi * f(draw), a(draw), p(draw)});
+  }
+  std::string name() const override { return "random"; }
+  panto::RoofMotion At(double t, double) const override {
+    panto::RoofMotion r;
+    for (const auto& l : lines_) {
+      r.z_m += l.a * std::sin(l.w * t + l.p);
+      r.w_mps += l.a * l.w * std::cos(l.w * t + l.p);
+      r.a_mps2 -= l.a * l.w * l.w * std::sin(l.w * t + l.p);
+    }
+    return r;
+  }
+
+ private:
+  struct Line {
+    double w, a, p;
+  };
+  std::vector<Line> lines_;
+};
+
+// Air whose speed swings about u0 (a tunnel's waves) and may leave the trained range.
+class SwingingAir final : public panto::TunnelFlow {
+ public:
+  SwingingAir(double u0, double swing, double hz) : u0_(u0), swing_(swing), w_(2 * kPi * hz) {}
+  panto::InflowState InflowAt(double t) const override {
+    panto::InflowState s;
+    s.u_rel_mps = u0_ + swing_ * std::sin(w_ * t);
+    return s;
+  }
+  std::string name() const override { return "swinging"; }
+
+ private:
+  double u0_, swing_, w_;
+};
+
+// `runs` closed-loop passages of `duration` s each, randomised; returns how many blew up.
+int ClosedLoopBlowUps(const Surrogate& surrogate, int runs, double duration, unsigned seed) {
+  const panto::rom::SurrogateLoadModel model(surrogate);
+  const panto::Case c = panto::LoadCase(PANTO_SOURCE_DIR "/data/cases/coupled_open_360.yaml", {});
+  const panto::Case linkage =
+      panto::LoadCase(PANTO_SOURCE_DIR "/data/cases/open_air_360_no_wind_articulated.yaml", {});
+  std::mt19937 draw(seed);
+  std::uniform_real_distribution<double> unit(0, 1);
+  int blown = 0;
+  for (int r = 0; r < runs; ++r) {
+    const double lo = surrogate.min_speed_mps(), hi = surrogate.max_speed_mps();
+    const double u0 = lo + (hi - lo) * unit(draw);
+    const bool articulated = unit(draw) < 0.3;
+    panto::PantographOptions po = articulated ? linkage.options.pantograph : c.options.pantograph;
+    if (!articulated) {
+      // A chain's uplift set for EN 50367's mean force at this speed over the surrogate's mean
+      // lift, as a pantograph's aerodynamic adjustment does: with the case's 162 N a net
+      // downforce above it (225 N at 155 m/s) pulls the strip off the wire for good.
+      panto::InflowState at_rest;
+      at_rest.u_rel_mps = u0;
+      const double kmh = 3.6 * u0;
+      po.static_uplift_n = 0.00097 * kmh * kmh + 70.0 - model.Evaluate(0, 0, {}, at_rest).panhead();
+    }
+    const auto pantograph = panto::MakePantograph(po);
+    const panto::Catenary catenary(articulated ? linkage.options.catenary : c.options.catenary);
+    const RandomRoof roof(draw);
+    const SwingingAir air(u0, 0.1 * u0 * unit(draw), 0.5 + 5 * unit(draw));
+    const panto::PassageModels models{pantograph.get(), &catenary, &model, &roof, &air};
+    panto::PassageOptions o;
+    o.speed_mps = u0;
+    o.start_position_m = 50 * unit(draw);
+    o.duration_s = duration;
+    o.output_dt_s = 1e-3;
+    o.integrator.rel_tol = 1e-6;
+    o.integrator.abs_tol = 1e-8;
+    // A random start: the pantograph at rest at equilibrium, then kicked (+-2 cm and m/s
+    // through a chain's state, +-0.005 rad and rad/s through a linkage's), the surrogate's
+    // lags and phase random too.
+    panto::PassageSeries probe;
+    o.duration_s = 4 * o.output_dt_s;
+    panto::SimulatePassage(models, o, &probe);
+    std::vector<double> y0(probe.state.begin(), probe.state.begin() + probe.state_size);
+    for (int i = 0; i < pantograph->state_size(); ++i)
+      y0[i] += (articulated ? 0.005 : 0.02) * (2 * unit(draw) - 1);
+    for (size_t i = pantograph->state_size(); i < y0.size(); ++i)
+      y0[i] = (i + 1 < y0.size() ? 0.01 : 100.0) * (2 * unit(draw) - 1);
+    o.initial_state = y0;
+    o.duration_s = duration;
+    panto::PassageSeries s;
+    const panto::PassageSummary summary = panto::SimulatePassage(models, o, &s);
+    bool bounded = summary.ok();
+    for (size_t i = 0; bounded && i < s.size(); ++i)
+      bounded = std::isfinite(s.contact_force_n[i]) && std::abs(s.strip_displacement_m[i]) < 0.5 &&
+                std::abs(s.lift_panhead_n[i]) < 2e4;
+    if (!bounded) {
+      ++blown;
+      double zmax = 0, fmax = 0;
+      for (size_t i = 0; i < s.size(); ++i) {
+        zmax = std::max(zmax, std::abs(s.strip_displacement_m[i]));
+        fmax = std::max(fmax, std::abs(s.lift_panhead_n[i]));
+      }
+      std::printf("run %d (u0 %.1f m/s, %s): %s; |z| up to %.3g m, |lift| up to %.3g N\n", r, u0,
+                  articulated ? "linkage" : "chain", summary.BriefReport().c_str(), zmax, fmax);
+    }
+  }
+  return blown;
+}
+
+Surrogate DefaultSurrogate() {
+  const std::string path = PANTO_SOURCE_DIR "/data/surrogates/default.h5";
+  return panto::rom::ReadSurrogate(path);
+}
+
+}  // namespace
+
+TEST(SurrogateClosedLoop, FiftyRandomisedPassagesOfTenTrainingHorizonsStayBounded) {
+  // Ten times the default campaign's 0.5 s runs, at speeds across its range.
+  EXPECT_EQ(ClosedLoopBlowUps(DefaultSurrogate(), 50, 5.0, 11), 0);
+}
+
+// The 1000 (ctest -L long; about five minutes).
+TEST(SurrogateClosedLoopLong, AThousandRandomisedPassagesStayBounded) {
+  EXPECT_EQ(ClosedLoopBlowUps(DefaultSurrogate(), 1000, 5.0, 12), 0);
+}
+
+TEST(SurrogateLoadModel, AnyCaseRunsWithTheShippedSurrogateByOneOverride) {
+  // `--set run.aero_model=rom` on the built-in default case: aero.rom_file defaults to
+  // data/surrogates/default.h5, and over 8 s the shedding averages out of the panhead's mean
+  // lift, which is then the surrogate's mean at 100 m/s (its 85 and 115 m/s points
+  // interpolated) within 10 N.
+  const panto::Case c = panto::LoadCase("", {"run.aero_model=rom"});
+  const panto::RunResult r = panto::RunCase(c, "");
+  ASSERT_TRUE(r.summary.ok()) << r.summary.outcome.failure;
+  const panto::rom::SurrogateLoadModel model(DefaultSurrogate());
+  panto::InflowState air;
+  air.u_rel_mps = c.options.run.speed_mps;
+  const double mean = model.Evaluate(0, 0, {}, air).panhead();
+  EXPECT_NEAR(r.summary.Signal("lift_panhead")->stats.mean, mean, 10.0);
+  EXPECT_GT(r.summary.Signal("lift_panhead")->stats.std, 100.0);  // the shedding is there
+  EXPECT_TRUE(r.summary.warnings.empty());
+}
