@@ -75,7 +75,7 @@ target_compile_options(regression_bitwise_tests PRIVATE -Wno-conversion)
 gtest_discover_tests(regression_bitwise_tests TEST_PREFIX "exact." PROPERTIES LABELS bitwise
                      DISCOVERY_TIMEOUT 60)
 
-panto_gtest(cases_tests cases/test_load_model_registry.cc)
+panto_gtest(cases_tests cases/test_load_model_registry.cc cases/test_excitation.cc)
 
 panto_gtest(rom_tests rom/test_pod.cc rom/test_dmd.cc rom/test_surrogate.cc)
 
