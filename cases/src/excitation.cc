@@ -220,6 +220,7 @@ ExcitationSummary RunExcitation(const Case& c, const std::string& out_dir, bool 
   summary.model = o.run.aero_model;
   summary.kind = NameOf(ExcitationKindNames(), e.kind);
   summary.duration_s = e.duration_s;
+  summary.ramp_s = e.ramp_s;
   summary.window_s = o.coupling.driver.window_s;
   summary.speed_mps = o.run.speed_mps;
   summary.end_air_speed_mps = e.end_air_speed_mps > 0 ? e.end_air_speed_mps : o.run.speed_mps;

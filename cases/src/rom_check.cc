@@ -13,7 +13,10 @@
 #include "panto/core/error.h"
 #include "panto/core/io.h"
 #include "panto/core/plot.h"
+#include "panto/core/snapshots.h"
 #include "panto/core/spectrum.h"
+#include "panto/core/statistics.h"
+#include "panto/rom/surrogate.h"
 
 namespace fs = std::filesystem;
 
@@ -145,6 +148,33 @@ void Overlay(const std::string& out_dir, const std::string& name, const std::str
     warnings->push_back("figure " + name + "_overlay.png not written: " + problem);
 }
 
+// A forced-motion run (`panto excite`): the surrogate driven by the same recorded air and
+// motion, its lifts' statistics after the ramp against the flow's.
+void CheckExcitation(const std::string& dir, const nlohmann::json& full, const std::string& name,
+                     const rom::Surrogate& surrogate, RomCheckSummary* s) {
+  const SnapshotSet set = ReadSnapshots((fs::path(dir) / "snapshots.h5").string());
+  const auto lifts = rom::PredictLifts(surrogate, set);
+  const double ramp_s = full["excitation"].value("ramp_s", 0.02);
+  size_t first = 0;
+  while (first + 1 < set.size() && set.time_s[first] < ramp_s) ++first;
+  const char* names[2] = {"lift_strip_support", "lift_bracket"};
+  const double dt = (set.time_s.back() - set.time_s.front()) / static_cast<double>(set.size() - 1);
+  for (int b = 0; b < 2; ++b) {
+    const Statistics r = ComputeStatistics(std::span<const double>(lifts[b]).subspan(first));
+    const std::string column = std::string(names[b]) + "_n";  // the excite summary's name
+    PANTO_CHECK(full.contains("signals") && full["signals"].contains(column) &&
+                    full["signals"][column].contains("mean"),
+                "rom check: ", dir, "/summary.json: no signals.", column, ".mean");
+    const nlohmann::json& f = full["signals"][column];
+    AddRow(s, name, std::string(names[b]) + ".mean", "N", f["mean"].get<double>(), r.mean, 0.05,
+           10.0);
+    AddRow(s, name, std::string(names[b]) + ".std", "N", f["std"].get<double>(), r.std, 0.15, 0);
+    AddRow(s, name, "peak_frequency." + column, "Hz",
+           PeakHz(set.outputs.at(column), first, dt, 50.0), PeakHz(lifts[b], first, dt, 50.0),
+           kFrequencyTolerance, 0);
+  }
+}
+
 }  // namespace
 
 bool RomCheckSummary::all_pass() const {
@@ -163,16 +193,27 @@ RomCheckSummary CheckSurrogate(const std::string& model, const std::vector<std::
   std::vector<Case> cases;
   for (const std::string& dir : dirs) {
     summaries.push_back(ReadFinishedRunSummary(dir, "rom check"));
+    if (summaries.back().contains("excitation")) {
+      PANTO_CHECK(fs::exists(fs::path(dir) / "snapshots.h5"), "rom check: ", dir,
+                  ": a panto excite run without its snapshots.h5");
+      cases.emplace_back();
+      continue;
+    }
     PANTO_CHECK(fs::exists(fs::path(dir) / "timeseries.csv"), "rom check: ", dir,
-                ": no timeseries.csv (give run directories of panto run)");
+                ": no timeseries.csv (give run directories of panto run or panto excite)");
     cases.push_back(RomCaseOf(dir, summaries.back(), model));
   }
+  const rom::Surrogate surrogate = rom::ReadSurrogate(model);
   OpenRunDirectory(out_dir);
   for (size_t k = 0; k < dirs.size(); ++k) {
     const std::string& dir = dirs[k];
     const nlohmann::json& full = summaries[k];
     const std::string name = full.value("case", fs::path(dir).filename().string());
     s.runs.push_back(dir);
+    if (full.contains("excitation")) {
+      CheckExcitation(dir, full, name, surrogate, &s);
+      continue;
+    }
     const std::string rom_dir = (fs::path(out_dir) / name).string();
     const RunResult rom = RunCase(cases[k], rom_dir);
     PANTO_CHECK(rom.summary.ok(), "rom check: the surrogate's run of ", name,

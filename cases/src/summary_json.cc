@@ -297,6 +297,7 @@ nlohmann::json ToJson(const ExcitationSummary& s) {
   j["aero_model"] = s.model;
   j["excitation"] = {{"kind", s.kind},
                      {"duration_s", s.duration_s},
+                     {"ramp_s", s.ramp_s},
                      {"window_s", s.window_s},
                      {"windows", s.windows},
                      {"speed_mps", s.speed_mps},

@@ -834,6 +834,51 @@ std::vector<std::string> SurrogateLoadModel::Warnings() const {
   return w;
 }
 
+std::array<std::vector<double>, kSurrogateBodies> PredictLifts(const Surrogate& surrogate,
+                                                               const SnapshotSet& in) {
+  for (const char* need : {"u_rel_mps", "rho_kgm3", kVelocityNames[0], kVelocityNames[1]})
+    PANTO_CHECK(in.inputs.count(need), "rom: the record has no input '", need, "'");
+  const SurrogateLoadModel model(surrogate);
+  const int lags = surrogate.lags();
+  std::vector<double> state(static_cast<size_t>(model.state_size()), 0.0);
+  std::array<std::vector<double>, kSurrogateBodies> lifts;
+  const auto& u = in.inputs.at("u_rel_mps");
+  const auto& rho = in.inputs.at("rho_kgm3");
+  auto kinematics = [&](size_t i) {
+    AeroKinematics k;
+    for (int b = 0; b < kSurrogateInputs; ++b)
+      k.w_mps[static_cast<int>(kBodies[b])] = in.inputs.at(kVelocityNames[b])[i];
+    return k;
+  };
+  auto angle = [&](size_t i, int b) {
+    return u[i] >= kSlowestAirMps ? in.inputs.at(kVelocityNames[b])[i] / u[i] : 0.0;
+  };
+  std::vector<double> rate(state.size());
+  for (size_t i = 0; i < in.size(); ++i) {
+    if (i > 0) {
+      const double ds = 0.5 * (u[i] + u[i - 1]) * (in.time_s[i] - in.time_s[i - 1]) /
+                        surrogate.reference_length_m;
+      for (int b = 0; b < kSurrogateInputs; ++b)
+        for (int j = 0; j < lags; ++j) {
+          // The lag's exact step for an angle linear between the samples (first-order hold).
+          const double h = surrogate.lag_rates(j) * ds, a = std::exp(-h);
+          const double a0 = angle(i - 1, b), a1 = angle(i, b);
+          const double hold = h > 1e-8 ? (1.0 - a) / h : 1.0 - 0.5 * h;
+          double& x = state[static_cast<size_t>(b * lags + j)];
+          x = a * x + (1.0 - a) * a0 + (a1 - a0) * (1.0 - hold);
+        }
+      state.back() += ds;
+    }
+    InflowState air;
+    air.u_rel_mps = u[i];
+    air.rho_kgm3 = rho[i];
+    const AeroForces f =
+        model.EvaluateWithState(in.time_s[i], 0.0, kinematics(i), air, state.data(), rate.data());
+    for (int b = 0; b < kSurrogateBodies; ++b) lifts[static_cast<size_t>(b)].push_back(f[kBodies[b]]);
+  }
+  return lifts;
+}
+
 std::string DefaultSurrogatePath() {
   if (const char* dir = std::getenv("PANTO_DATA_DIR"); dir != nullptr && *dir != '\0') {
     const fs::path path = fs::path(dir) / "surrogates" / "default.h5";

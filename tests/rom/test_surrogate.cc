@@ -166,6 +166,29 @@ TEST(Surrogate, WithNoiseTheMotionPartIsEstimatedWithoutTheSheddingsBias) {
     }
 }
 
+TEST(Surrogate, DrivenByItsTrainingRecordItReproducesTheLiftsSampleBySample) {
+  // Clean data of the model's own structure: the fitted lags, means, motion part and shedding
+  // (its phase at the record's start included) give back each lift to a small fraction of its
+  // standard deviation; what panto rom check does with a panto excite run. The prediction
+  // starts its lags from rest, the record from its moving start: compared after four lag time
+  // constants (0.1 s at 80 m/s).
+  const Truth k;
+  const panto::SnapshotSet run = SyntheticRun(k, 80.0, 0.3, 7, 0.0);
+  const auto lifts = panto::rom::PredictLifts(FitKnown(0.0), run);
+  for (int b = 0; b < 2; ++b) {
+    const std::vector<double>& truth =
+        run.outputs.at(b ? "lift_bracket_n" : "lift_strip_support_n");
+    double worst = 0, mean = 0, var = 0;
+    for (double v : truth) mean += v / truth.size();
+    for (double v : truth) var += (v - mean) * (v - mean) / truth.size();
+    for (size_t i = 0; i < truth.size(); ++i)
+      worst = std::max(worst, std::abs(lifts[b][i] - truth[i]));
+    // What is left is the shedding's scaling to the record's variance (0.3 % of its lift, up to
+    // 4 N of about 400 N here).
+    EXPECT_LT(worst, 0.04 * std::sqrt(var)) << "body " << b;
+  }
+}
+
 TEST(Surrogate, InterpolatesBetweenSpeedsAndWarnsOutsideTheirRange) {
   const Truth k;
   const panto::rom::SurrogateLoadModel model(FitKnown(0.0));

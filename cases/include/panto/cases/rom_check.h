@@ -3,7 +3,9 @@
 // seed) and the statistics the surrogate is for are compared with the full order's, each with
 // its tolerance (docs/rom.md): the contact force's mean (3 %), std, max and min (10 %), each
 // body's mean lift (5 % or 10 N, the larger) and std (15 %), the strip displacement's std
-// (10 %) and the dominant frequencies of the lifts and the contact force (3 %).
+// (10 %) and the dominant frequencies of the lifts and the contact force (3 %). A `panto
+// excite` run is checked without a pantograph: the surrogate driven by the run's recorded air
+// and motion, each body's lift mean, std and dominant frequency against the flow's.
 #pragma once
 
 #include <string>

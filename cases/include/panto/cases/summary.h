@@ -212,7 +212,7 @@ struct ExcitationSummary {
   CaseIdentity id;
   Outcome outcome;
   std::string model, kind;
-  double duration_s = 0, window_s = 0, speed_mps = 0, end_air_speed_mps = 0;
+  double duration_s = 0, ramp_s = 0, window_s = 0, speed_mps = 0, end_air_speed_mps = 0;
   std::vector<double> frequencies_hz;
   long windows = 0;
   std::vector<SignalSummary> signals;  // strip/bracket displacement, velocity, lifts

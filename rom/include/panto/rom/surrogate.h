@@ -147,6 +147,13 @@ class SurrogateLoadModel final : public AeroLoadModel {
   mutable double below_mps_ = 0, above_mps_ = 0;  // the farthest excursions out of range
 };
 
+// The lifts the surrogate gives along a recorded input history (a forced-motion run's
+// snapshots: its air and the bodies' velocities), its lag states and metres of air integrated
+// exactly for inputs linear between samples, from rest: per body (strip+support, bracket), one
+// value per sample. What `panto rom check` compares with a `panto excite` run.
+std::array<std::vector<double>, kSurrogateBodies> PredictLifts(const Surrogate& surrogate,
+                                                               const SnapshotSet& inputs);
+
 // The default surrogate's file: $PANTO_DATA_DIR/surrogates/default.h5 when that exists, else
 // the source tree's data/surrogates/default.h5 (the build knows where it is).
 std::string DefaultSurrogatePath();
