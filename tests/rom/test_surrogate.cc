@@ -331,10 +331,12 @@ int ClosedLoopBlowUps(const Surrogate& surrogate, int runs, double duration, uns
     const double u0 = lo + (hi - lo) * unit(draw);
     const bool articulated = unit(draw) < 0.3;
     panto::PantographOptions po = articulated ? linkage.options.pantograph : c.options.pantograph;
-    if (!articulated) {
-      // A chain's uplift set for EN 50367's mean force at this speed over the surrogate's mean
-      // lift, as a pantograph's aerodynamic adjustment does: with the case's 162 N a net
-      // downforce above it (225 N at 155 m/s) pulls the strip off the wire for good.
+    {
+      // The uplift set for EN 50367's mean force at this speed over the surrogate's mean lift,
+      // as a pantograph's aerodynamic adjustment does (a chain's, and a linkage's at its working
+      // height): with the cases' 162 N a net downforce above it (225 N at 155 m/s) pulls the
+      // strip off the wire for good, the chain without end (the linkage to its stop, 0.85 m
+      // down), which is the pantograph's limit, not the surrogate's.
       panto::InflowState at_rest;
       at_rest.u_rel_mps = u0;
       const double kmh = 3.6 * u0;
