@@ -454,9 +454,13 @@ int main(int argc, char** argv) {
   rom_fit->add_option("--out,-o", rom_out, "The surrogate file (HDF5)")->required();
   rom_fit->add_option("--lags", fit_options.lags, "Lag states per input (the motion part)");
   rom_fit->add_option("--modes", fit_options.shedding_pairs, "Shedding modes per run");
+  rom_fit->add_option("--slow-modes", fit_options.slow_pairs,
+                      "Modes below the shedding's band per run (the slow broadband part)");
   rom_fit->add_option("--bagging", fit_options.bagging_members, "Bagged DMD fits per run");
   rom_fit->add_option("--skip", fit_options.skip_s, "Leading seconds of each run left out");
   rom_fit->add_option("--seed", fit_options.seed, "Seed of the bagging's subsets");
+  rom_fit->add_option("--min-cycles", fit_options.min_shedding_cycles_per_m,
+                      "Lowest shedding peak, cycles per metre of air (default 1)");
   auto* rom_info = rom->add_subcommand("info", "Describe a surrogate file");
   std::string rom_file;
   rom_info->add_option("model", rom_file, "The surrogate file")

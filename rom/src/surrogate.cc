@@ -289,10 +289,20 @@ Shedding FitShedding(const Record& r, const Eigen::MatrixXd& residual, const Fit
     else
       for (size_t k = 0; k < sp.density.size(); ++k) total.density[k] += sp.density[k];
   }
-  const std::vector<double> peaks = DominantFrequencies(total, o.min_shedding_cycles_per_m,
-                                                        static_cast<size_t>(o.shedding_pairs));
+  std::vector<double> peaks = DominantFrequencies(total, o.min_shedding_cycles_per_m,
+                                                  static_cast<size_t>(o.shedding_pairs));
   PANTO_CHECK(!peaks.empty(), "rom fit: no shedding peak above ",
               FormatReal(o.min_shedding_cycles_per_m), " cycles per metre of air");
+  // The broadband flow's slow part (the bracket's switching, below the shedding): what the
+  // pantograph responds to, carried by modes of its own below the shedding's band.
+  if (o.slow_pairs > 0) {
+    int added = 0;
+    for (double f : DominantFrequencies(total, 0.0, total.density.size()))
+      if (f < o.min_shedding_cycles_per_m && added < o.slow_pairs) {
+        peaks.push_back(f);
+        ++added;
+      }
+  }
   Eigen::VectorXcd initial(2 * static_cast<Eigen::Index>(peaks.size()));
   for (size_t k = 0; k < peaks.size(); ++k) {
     const double omega = 2.0 * std::numbers::pi * peaks[k];
@@ -393,6 +403,8 @@ bool FitOptions::IsValid(std::string* error) const {
     return fail("--bagging = " + std::to_string(bagging_members) + ": must be >= 2");
   if (skip_s < 0) return fail("--skip = " + FormatReal(skip_s) + ": must be >= 0");
   if (decimate < 1) return fail("--decimate = " + std::to_string(decimate) + ": must be >= 1");
+  if (slow_pairs < 0)
+    return fail("--slow-modes = " + std::to_string(slow_pairs) + ": must be >= 0");
   if (!(min_shedding_cycles_per_m > 0))
     return fail("minimum shedding frequency " + FormatReal(min_shedding_cycles_per_m) +
                 ": must be > 0");
@@ -874,7 +886,8 @@ std::array<std::vector<double>, kSurrogateBodies> PredictLifts(const Surrogate& 
     air.rho_kgm3 = rho[i];
     const AeroForces f =
         model.EvaluateWithState(in.time_s[i], 0.0, kinematics(i), air, state.data(), rate.data());
-    for (int b = 0; b < kSurrogateBodies; ++b) lifts[static_cast<size_t>(b)].push_back(f[kBodies[b]]);
+    for (int b = 0; b < kSurrogateBodies; ++b)
+      lifts[static_cast<size_t>(b)].push_back(f[kBodies[b]]);
   }
   return lifts;
 }

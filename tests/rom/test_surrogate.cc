@@ -104,6 +104,7 @@ panto::rom::FitOptions KnownOptions() {
   panto::rom::FitOptions o;
   o.lags = 1;
   o.shedding_pairs = 2;
+  o.slow_pairs = 0;  // the known system has no slow part
   o.bagging_members = 4;
   o.skip_s = 0.0;
   return o;
@@ -329,14 +330,16 @@ int ClosedLoopBlowUps(const Surrogate& surrogate, int runs, double duration, uns
   for (int r = 0; r < runs; ++r) {
     const double lo = surrogate.min_speed_mps(), hi = surrogate.max_speed_mps();
     const double u0 = lo + (hi - lo) * unit(draw);
-    const bool articulated = unit(draw) < 0.3;
+    // A linkage below 140 m/s, with its case's uplift: faster, the surrogate's net downforce
+    // (225 N at 155 m/s) exceeds it and pulls the strip off the wire to the linkage's stop
+    // 0.85 m down, and an uplift raised to match throws a kicked linkage past its reach (the
+    // pantograph's limits, not the surrogate's).
+    const bool articulated = u0 < 140.0 && unit(draw) < 0.3;
     panto::PantographOptions po = articulated ? linkage.options.pantograph : c.options.pantograph;
-    {
-      // The uplift set for EN 50367's mean force at this speed over the surrogate's mean lift,
-      // as a pantograph's aerodynamic adjustment does (a chain's, and a linkage's at its working
-      // height): with the cases' 162 N a net downforce above it (225 N at 155 m/s) pulls the
-      // strip off the wire for good, the chain without end (the linkage to its stop, 0.85 m
-      // down), which is the pantograph's limit, not the surrogate's.
+    if (!articulated) {
+      // A chain's uplift set for EN 50367's mean force at this speed over the surrogate's mean
+      // lift, as a pantograph's aerodynamic adjustment does: with the case's 162 N a net
+      // downforce above it pulls the strip off the wire for good (no end stop holds a chain).
       panto::InflowState at_rest;
       at_rest.u_rel_mps = u0;
       const double kmh = 3.6 * u0;

@@ -89,12 +89,15 @@ struct Surrogate {
 };
 
 struct FitOptions {
-  int lags = 1;              // lag states per input, >= 0
-  int shedding_pairs = 4;    // oscillating modes of the shedding per run, >= 1
-  int bagging_members = 10;  // optimized DMD fits on random halves, >= 2
+  int lags = 1;            // lag states per input, >= 0
+  int shedding_pairs = 4;  // oscillating modes of the shedding per run, >= 1
+  // Modes below the shedding's band (min_shedding_cycles_per_m): the broadband flow's slow
+  // part, which the pantograph responds to; >= 0.
+  int slow_pairs = 4;
+  int bagging_members = 6;  // optimized DMD fits on random halves, >= 2
   unsigned seed = 1;
   double skip_s = 0.02;  // leading time of each run left out (the motion's ramp), >= 0
-  int decimate = 2;      // the shedding's DMD takes every n-th sample, >= 1
+  int decimate = 4;      // the shedding's DMD takes every n-th sample, >= 1
   double min_shedding_cycles_per_m = 1.0;  // the shedding's peaks are above this, > 0
   double pool_tolerance = 0.02;  // runs whose air speeds differ less (relative) share a point
   bool IsValid(std::string* error) const;
