@@ -180,8 +180,9 @@ TEST(Surrogate, DrivenByItsTrainingRecordItReproducesTheLiftsSampleBySample) {
     const std::vector<double>& truth =
         run.outputs.at(b ? "lift_bracket_n" : "lift_strip_support_n");
     double worst = 0, mean = 0, var = 0;
-    for (double v : truth) mean += v / truth.size();
-    for (double v : truth) var += (v - mean) * (v - mean) / truth.size();
+    const double n = static_cast<double>(truth.size());
+    for (double v : truth) mean += v / n;
+    for (double v : truth) var += (v - mean) * (v - mean) / n;
     for (size_t i = 0; i < truth.size(); ++i)
       worst = std::max(worst, std::abs(lifts[b][i] - truth[i]));
     // What is left is the shedding's scaling to the record's variance (0.3 % of its lift, up to
