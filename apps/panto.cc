@@ -28,6 +28,7 @@
 #include "panto/core/threads.h"
 #include "panto/flow/cfd_aero.h"
 #include "panto/flow/flow_case.h"
+#include "panto/rom/field_pod.h"
 #include "panto/rom/import.h"
 #include "panto/rom/surrogate.h"
 
@@ -287,6 +288,49 @@ int RomFit(const std::vector<std::string>& files, const std::string& out,
   return 0;
 }
 
+// `panto rom pod`: the POD of a run's stored flow fields, for ParaView and for inspection.
+int RomPod(const std::string& file, const std::string& out_dir,
+           const panto::rom::PodOptions& options, int written) {
+  std::string error;
+  PANTO_CHECK(options.IsValid(&error), "panto rom pod: ", error);
+  PANTO_CHECK(written >= 0, "panto rom pod: --write = ", written, ": must be >= 0");
+  const panto::SnapshotSet set = panto::ReadSnapshots(file);
+  const panto::rom::FieldPod p = panto::rom::ComputeFieldPod(set, options, file);
+  std::filesystem::create_directories(out_dir);
+  const std::filesystem::path dir(out_dir);
+  panto::rom::WriteFieldPodVtk((dir / "pod_modes.vtk").string(), set, p, written);
+  panto::Table energy;
+  std::vector<double> index, sv, fraction, cumulative;
+  double sum = 0;
+  for (Eigen::Index k = 0; k < p.pod.singular_values.size(); ++k) {
+    sum += p.pod.energy_fractions(k);
+    index.push_back(static_cast<double>(k + 1));
+    sv.push_back(p.pod.singular_values(k));
+    fraction.push_back(p.pod.energy_fractions(k));
+    cumulative.push_back(sum);
+  }
+  energy.Add("mode", index);
+  energy.Add("singular_value", sv);
+  energy.Add("energy_fraction", fraction);
+  energy.Add("cumulative", cumulative);
+  panto::WriteCsvAtomic((dir / "pod_energy.csv").string(), energy);
+  panto::Table coefficients;
+  coefficients.Add("time_s", set.field_time_s);
+  for (int k = 0; k < p.pod.rank(); ++k) {
+    const Eigen::VectorXd a = p.pod.coefficients.row(k).transpose();
+    coefficients.Add("a_" + std::to_string(k + 1), {a.data(), a.data() + a.size()});
+  }
+  panto::WriteCsvAtomic((dir / "pod_coefficients.csv").string(), coefficients);
+  std::printf(
+      "%s: %zu fields of %d cells; rank %d captures %.4f of the energy (first modes:", file.c_str(),
+      set.fields.size(), p.cells, p.pod.rank(), cumulative[static_cast<size_t>(p.pod.rank() - 1)]);
+  for (int k = 0; k < std::min(p.pod.rank(), 5); ++k) std::printf(" %.4f", fraction[k]);
+  std::printf(
+      ")\nwrote %s/pod_modes.vtk (mean and %d modes), pod_energy.csv, pod_coefficients.csv\n",
+      out_dir.c_str(), std::min(written, p.pod.rank()));
+  return 0;
+}
+
 int Validate(const std::string& case_path, const std::vector<std::string>& overrides, bool quiet) {
   if (panto::flow::IsFlowCaseFile(case_path)) {
     const panto::flow::FlowCase c = panto::flow::LoadFlowCase(case_path, overrides);
@@ -461,6 +505,17 @@ int main(int argc, char** argv) {
   rom_fit->add_option("--seed", fit_options.seed, "Seed of the bagging's subsets");
   rom_fit->add_option("--min-cycles", fit_options.min_shedding_cycles_per_m,
                       "Lowest shedding peak, cycles per metre of air (default 1)");
+  auto* rom_pod = rom->add_subcommand("pod", "POD of a run's stored flow fields (ParaView)");
+  panto::rom::PodOptions pod_options;
+  int pod_written = 10;
+  std::string pod_input;
+  rom_pod->add_option("snapshots", pod_input, "snapshots.h5 with /fields")
+      ->required()
+      ->check(CLI::ExistingFile);
+  rom_pod->add_option("--out,-o", rom_out, "Output directory")->required();
+  rom_pod->add_option("--energy", pod_options.energy, "Energy fraction the rank captures");
+  rom_pod->add_option("--max-rank", pod_options.max_rank, "At most this many modes (0: any)");
+  rom_pod->add_option("--write", pod_written, "Modes written to pod_modes.vtk");
   auto* rom_info = rom->add_subcommand("info", "Describe a surrogate file");
   std::string rom_file;
   rom_info->add_option("model", rom_file, "The surrogate file")
@@ -549,6 +604,7 @@ int main(int argc, char** argv) {
                   out_dir.c_str());
       return r.all_pass() ? 0 : kExitFailure;
     }
+    if (rom_pod->parsed()) return RomPod(pod_input, rom_out, pod_options, pod_written);
     if (rom_info->parsed()) {
       std::fputs(panto::rom::DescribeSurrogate(panto::rom::ReadSurrogate(rom_file)).c_str(),
                  stdout);

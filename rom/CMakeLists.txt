@@ -6,7 +6,8 @@ add_library(panto_rom
   src/dmd.cc
   src/artefact.cc
   src/surrogate.cc
-  src/import.cc)
+  src/import.cc
+  src/field_pod.cc)
 add_library(panto::rom ALIAS panto_rom)
 set_target_properties(panto_rom PROPERTIES EXPORT_NAME rom OUTPUT_NAME panto_rom)
 target_include_directories(panto_rom PUBLIC

@@ -77,7 +77,7 @@ gtest_discover_tests(regression_bitwise_tests TEST_PREFIX "exact." PROPERTIES LA
 
 panto_gtest(cases_tests cases/test_load_model_registry.cc cases/test_excitation.cc)
 
-panto_gtest(rom_tests rom/test_pod.cc rom/test_dmd.cc rom/test_surrogate.cc)
+panto_gtest(rom_tests rom/test_pod.cc rom/test_dmd.cc rom/test_surrogate.cc rom/test_field_pod.cc)
 
 add_test(NAME cli.bad_input
          COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli/test_bad_input.sh $<TARGET_FILE:panto>

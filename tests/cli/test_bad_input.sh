@@ -204,6 +204,9 @@ expect_bad rom_info_not_a_model "not.h5" rom info "$work/not.h5"
 expect_bad rom_check_not_a_run "not_a_run/summary.json: no such file" rom check "$src/data/surrogates/default.h5" "$work/not_a_run" --out "$work/check"
 expect_bad rom_file_missing "aero.rom_file = $work/none.h5: $work/none.h5 does not exist" run --set run.aero_model=rom --set aero.rom_file="$work/none.h5"
 printf 'time_s,u_rel_mps,rho_kgm3,w_strip_support_mps,w_bracket_mps,lift_strip_support_n,lift_bracket_n,yaw_rad\n0,100,1.2,0,0,1,1,0\n' >"$work/forces.csv"
+printf 'time_s,u_rel_mps,rho_kgm3,w_strip_support_mps,w_bracket_mps,lift_strip_support_n,lift_bracket_n\n0,100,1.2,0,0,1,1\n1e-4,100,1.2,0,0,1,1\n2e-4,100,1.2,0,0,1,1\n' >"$work/good.csv"
+"$panto" snapshots import "$work/good.csv" --out "$work/good.h5" >/dev/null
+expect_bad rom_pod_without_fields "good.h5: 0 stored fields; a POD needs at least 2" rom pod "$work/good.h5" --out "$work/pod"
 expect_bad import_unknown_column "column 'yaw_rad' is not a snapshot input or output" snapshots import "$work/forces.csv" --out "$work/s.h5"
 
 echo "$passes passed, $failures failed"
