@@ -5,7 +5,9 @@ add_library(panto_rom
   src/pod.cc
   src/dmd.cc
   src/artefact.cc
-  src/surrogate.cc
+  src/surrogate_fit.cc
+  src/surrogate_file.cc
+  src/surrogate_model.cc
   src/import.cc
   src/field_pod.cc)
 add_library(panto::rom ALIAS panto_rom)
