@@ -1,6 +1,7 @@
 // Speed of the 1D train-tunnel flow for the paper's passage: a three-car train through the
 // 480 m, 70 m^2 tunnel over an 800 m run at 360 km/h, 1 m cells, pantograph inflow, probes
-// and train points sampled at 1 kHz. Target (issue 3): under 1 s wall on one core.
+// and train points sampled at 1 kHz. Target: at most 0.1 s on one core (a sweep point's
+// share), with the same bits as before the kernels were vectorised.
 #include "bench_common.h"
 
 static void BM_TunnelPassage360(benchmark::State& state) {

@@ -43,3 +43,9 @@ target_link_libraries(panto_fullorder PUBLIC panto::core OpenMP::OpenMP_CXX
                               $<BUILD_INTERFACE:panto_gmsh> ${GMSH_LIBRARY})
 target_compile_definitions(panto_fullorder PRIVATE PANTO_VERSION="${PROJECT_VERSION}")
 install(TARGETS panto_fullorder EXPORT pantoTargets)
+# The 1D tunnel flow's loops vectorise only when sqrt need not set errno and floating-point
+# operations may be assumed not to trap. Neither changes a result: sqrt of a negative is NaN
+# either way, panto never reads errno, and the floating-point exceptions stay masked (IEEE's
+# non-stop arithmetic, which is what the branch-free HLLC relies on anyway).
+set_source_files_properties(tunnel/src/quasi1d.cc PROPERTIES
+                            COMPILE_OPTIONS "-fno-math-errno;-fno-trapping-math")

@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
 
 #include "panto/core/error.h"
 
@@ -21,6 +22,8 @@ void ConstantDuct::Areas(double, std::vector<double>* face, std::vector<double>*
 }
 
 namespace {
+
+constexpr double kInf = std::numeric_limits<double>::infinity();
 
 struct Flux {
   double m, q, e;
@@ -51,6 +54,35 @@ Flux Hllc(double g, double rl, double ul, double pl, double rr, double ur, doubl
   return s_star >= 0.0 ? star(rl, ul, pl, sl) : star(rr, ur, pr, sr);
 }
 
+// The same HLLC flux without branches: both star states are formed and the one the wave
+// speeds pick is kept, so that the face loop vectorises. Every expression is Hllc's, in the
+// same order, so the two give the same bits (a discarded side may divide by zero; it is
+// never chosen).
+[[gnu::always_inline]] inline void HllcSelect(double g, double rl, double ul, double pl,
+                                              double rr, double ur, double pr, double* fm,
+                                              double* fq, double* fe) {
+  const double cl = std::sqrt(g * pl / rl), cr = std::sqrt(g * pr / rr);
+  const double sl = std::min(ul - cl, ur - cr), sr = std::max(ul + cl, ur + cr);
+  const double El = pl / (g - 1.0) + 0.5 * rl * ul * ul;
+  const double Er = pr / (g - 1.0) + 0.5 * rr * ur * ur;
+  const double ml = rl * ul, ql = rl * ul * ul + pl, el = ul * (El + pl);
+  const double mr = rr * ur, qr = rr * ur * ur + pr, er = ur * (Er + pr);
+  const double s_star =
+      (pr - pl + rl * ul * (sl - ul) - rr * ur * (sr - ur)) / (rl * (sl - ul) - rr * (sr - ur));
+  const double kl = rl * (sl - ul) / (sl - s_star);
+  const double uel = kl * (El / rl + (s_star - ul) * (s_star + pl / (rl * (sl - ul))));
+  const double kr = rr * (sr - ur) / (sr - s_star);
+  const double uer = kr * (Er / rr + (s_star - ur) * (s_star + pr / (rr * (sr - ur))));
+  const double msl = ml + sl * (kl - rl), qsl = ql + sl * (kl * s_star - rl * ul),
+               esl = el + sl * (uel - El);
+  const double msr = mr + sr * (kr - rr), qsr = qr + sr * (kr * s_star - rr * ur),
+               esr = er + sr * (uer - Er);
+  const bool left = sl >= 0.0, right = !left && sr <= 0.0, star_left = s_star >= 0.0;
+  *fm = left ? ml : right ? mr : star_left ? msl : msr;
+  *fq = left ? ql : right ? qr : star_left ? qsl : qsr;
+  *fe = left ? el : right ? er : star_left ? esl : esr;
+}
+
 double Slope(Limiter limiter, double minus, double plus) {
   switch (limiter) {
     case Limiter::kNone:
@@ -64,6 +96,82 @@ double Slope(Limiter limiter, double minus, double plus) {
   return 0.0;
 }
 
+
+// The hot loops, as functions of restrict pointers: GCC honours restrict on parameters (not on
+// local pointers), and without it the possible aliasing between the arrays stops it from
+// vectorising them. Each kernel is built twice, for AVX2 and for any x86-64, and the loader
+// picks the one the processor runs (the same IEEE operations either way: no FMA, so the same
+// bits).
+#if defined(__x86_64__) && defined(__GNUC__)
+#define PANTO_KERNEL [[gnu::target_clones("avx2", "default")]]
+#else
+#define PANTO_KERNEL
+#endif
+PANTO_KERNEL void PrimitivesKernel(int n, double g, const double* __restrict m, const double* __restrict q,
+                      const double* __restrict e, const double* __restrict area,
+                      double* __restrict rw, double* __restrict uw, double* __restrict pw,
+                      double* __restrict ws) {
+  for (int i = 0; i < n; ++i) {
+    const double r = m[i] / area[i], u = q[i] / m[i];
+    const double p = (g - 1.0) * (e[i] / area[i] - 0.5 * r * u * u);
+    rw[i] = r;
+    uw[i] = u;
+    pw[i] = p;
+    ws[i] = std::fabs(u) + std::sqrt(g * p / r);
+  }
+}
+
+template <Limiter kLimiter>
+PANTO_KERNEL void SlopesKernel(int n, const double* __restrict w, double* __restrict slope) {
+  // First order next to the ends.
+  slope[0] = slope[n - 1] = 0.0;
+  for (int i = 1; i < n - 1; ++i) slope[i] = Slope(kLimiter, w[i] - w[i - 1], w[i + 1] - w[i]);
+}
+
+// Interior faces 1..n-1: MUSCL face states, HLLC, times the face area.
+PANTO_KERNEL void FacesKernel(int n, double g, const double* __restrict rw, const double* __restrict uw,
+                 const double* __restrict pw, const double* __restrict sr,
+                 const double* __restrict su, const double* __restrict sp,
+                 const double* __restrict a, double* __restrict fm, double* __restrict fq,
+                 double* __restrict fe) {
+  for (int f = 1; f < n; ++f) {
+    const int l = f - 1, r = f;
+    const double rl0 = rw[l] + 0.5 * sr[l], ul0 = uw[l] + 0.5 * su[l], pl0 = pw[l] + 0.5 * sp[l];
+    const double rr0 = rw[r] - 0.5 * sr[r], ur0 = uw[r] - 0.5 * su[r], pr0 = pw[r] - 0.5 * sp[r];
+    // Keep the states physical: first order where the reconstruction is not.
+    const bool first = (rl0 <= 0) | (pl0 <= 0) | (rr0 <= 0) | (pr0 <= 0);
+    double m, q, e;
+    HllcSelect(g, first ? rw[l] : rl0, first ? uw[l] : ul0, first ? pw[l] : pl0,
+               first ? rw[r] : rr0, first ? uw[r] : ur0, first ? pw[r] : pr0, &m, &q, &e);
+    fm[f] = m * a[f];
+    fq[f] = q * a[f];
+    fe[f] = e * a[f];
+  }
+}
+
+// The right-hand sides from the face fluxes, the area terms and the sources.
+PANTO_KERNEL void DivergenceKernel(int n, double dx, const double* __restrict fm, const double* __restrict fq,
+                      const double* __restrict fe, const double* __restrict pw,
+                      const double* __restrict a, const double* __restrict car,
+                      const double* __restrict sq, const double* __restrict se,
+                      double* __restrict dm, double* __restrict dq, double* __restrict de) {
+  for (int i = 0; i < n; ++i) {
+    dm[i] = -(fm[i + 1] - fm[i]) / dx;
+    dq[i] = -(fq[i + 1] - fq[i]) / dx + pw[i] * (a[i + 1] - a[i]) / dx + sq[i];
+    de[i] = -(fe[i + 1] - fe[i]) / dx - pw[i] * car[i] + se[i];
+  }
+}
+
+// Heun's two stages: u1 = u + dt du (first); u = (u + u1 + dt du1) / 2 (second).
+PANTO_KERNEL void EulerKernel(int n, double dt, const double* __restrict u, const double* __restrict du,
+                 double* __restrict u1) {
+  for (int i = 0; i < n; ++i) u1[i] = u[i] + dt * du[i];
+}
+PANTO_KERNEL void AverageKernel(int n, double dt, double* __restrict u, const double* __restrict u1,
+                   const double* __restrict du1) {
+  for (int i = 0; i < n; ++i) u[i] = 0.5 * (u[i] + u1[i] + dt * du1[i]);
+}
+
 }  // namespace
 
 Quasi1dFlow::Quasi1dFlow(double x0_m, double length_m, int cells, const DuctGeometry* geometry,
@@ -73,7 +181,7 @@ Quasi1dFlow::Quasi1dFlow(double x0_m, double length_m, int cells, const DuctGeom
   const size_t n = static_cast<size_t>(cells);
   for (auto* v :
        {&m_,   &q_,   &e_,   &area_,  &area_rate_, &m1_,  &q1_,    &e1_,    &dm_, &dq_, &de_,
-        &dm1_, &dq1_, &de1_, &rho_w_, &u_w_,       &p_w_, &src_q_, &src_e_, &ca_, &car_})
+        &dm1_, &dq1_, &de1_, &rho_w_, &u_w_,       &p_w_, &s_rho_, &s_u_, &s_p_, &wave_, &src_q_, &src_e_, &ca_, &car_})
     v->assign(n, 0.0);
   for (auto* v : {&face_area_, &fa_, &f_m_, &f_q_, &f_e_}) v->assign(n + 1, 0.0);
 }
@@ -89,6 +197,7 @@ void Quasi1dFlow::Initialise(double t,
     q_[i] = rho * u * area_[i];
     e_[i] = (p / (o_.gamma - 1.0) + 0.5 * rho * u * u) * area_[i];
   }
+  max_wave_speed_ = Primitives(m_, q_, e_, area_);
 }
 
 double Quasi1dFlow::p(int i) const {
@@ -138,94 +247,97 @@ void Quasi1dFlow::PortalState(bool left, double rho_i, double u_i, double p_i, d
   *p_b = pb;
 }
 
-void Quasi1dFlow::Residual(double t, const std::vector<double>& m, const std::vector<double>& q,
-                           const std::vector<double>& e, std::vector<double>* dm,
-                           std::vector<double>* dq, std::vector<double>* de) {
-  const double g = o_.gamma;
-  geometry_->Areas(t, &fa_, &ca_, &car_);
-  for (int i = 0; i < n_; ++i) {
-    rho_w_[i] = m[i] / ca_[i];
-    u_w_[i] = q[i] / m[i];
-    p_w_[i] = (g - 1.0) * (e[i] / ca_[i] - 0.5 * rho_w_[i] * u_w_[i] * u_w_[i]);
-    PANTO_ASSERT(rho_w_[i] > 0.0 && p_w_[i] > 0.0, "non-physical state in cell ", i);
-  }
-  // Interior faces: MUSCL face states, HLLC, times the face area.
-  auto limited = [&](const std::vector<double>& w, int i) {
-    if (i == 0 || i == n_ - 1) return 0.0;  // first order next to the ends
-    return Slope(o_.limiter, w[i] - w[i - 1], w[i + 1] - w[i]);
-  };
-  for (int f = 1; f < n_; ++f) {
-    const int l = f - 1, r = f;
-    double rl = rho_w_[l] + 0.5 * limited(rho_w_, l), ul = u_w_[l] + 0.5 * limited(u_w_, l),
-           pl = p_w_[l] + 0.5 * limited(p_w_, l);
-    double rr = rho_w_[r] - 0.5 * limited(rho_w_, r), ur = u_w_[r] - 0.5 * limited(u_w_, r),
-           pr = p_w_[r] - 0.5 * limited(p_w_, r);
-    if (rl <= 0 || pl <= 0 || rr <= 0 || pr <= 0) {  // keep the states physical
-      rl = rho_w_[l], ul = u_w_[l], pl = p_w_[l];
-      rr = rho_w_[r], ur = u_w_[r], pr = p_w_[r];
-    }
-    const Flux flux = Hllc(g, rl, ul, pl, rr, ur, pr);
-    f_m_[f] = flux.m * fa_[f];
-    f_q_[f] = flux.q * fa_[f];
-    f_e_[f] = flux.e * fa_[f];
-  }
-  // End faces.
-  for (int side = 0; side < 2; ++side) {
-    const bool left = side == 0;
-    const int i = left ? 0 : n_ - 1, f = left ? 0 : n_;
-    const DuctEnd end = left ? o_.left : o_.right;
-    Flux flux{};
-    if (end == DuctEnd::kWall) {
-      // The mirror state: HLLC then gives exactly zero mass and energy flux.
-      flux = left ? Hllc(g, rho_w_[i], -u_w_[i], p_w_[i], rho_w_[i], u_w_[i], p_w_[i])
-                  : Hllc(g, rho_w_[i], u_w_[i], p_w_[i], rho_w_[i], -u_w_[i], p_w_[i]);
-    } else if (end == DuctEnd::kTransmissive) {
-      flux = Physical(g, rho_w_[i], u_w_[i], p_w_[i]);
-    } else {
-      double rb, ub, pb;
-      PortalState(left, rho_w_[i], u_w_[i], p_w_[i], &rb, &ub, &pb);
-      flux = Physical(g, rb, ub, pb);
-    }
-    f_m_[f] = flux.m * fa_[f];
-    f_q_[f] = flux.q * fa_[f];
-    f_e_[f] = flux.e * fa_[f];
-  }
-  std::fill(src_q_.begin(), src_q_.end(), 0.0);
-  std::fill(src_e_.begin(), src_e_.end(), 0.0);
-  geometry_->Sources(t, rho_w_, u_w_, p_w_, ca_, &src_q_, &src_e_);
-  for (int i = 0; i < n_; ++i) {
-    (*dm)[i] = -(f_m_[i + 1] - f_m_[i]) / dx_;
-    (*dq)[i] = -(f_q_[i + 1] - f_q_[i]) / dx_ + p_w_[i] * (fa_[i + 1] - fa_[i]) / dx_ + src_q_[i];
-    (*de)[i] = -(f_e_[i + 1] - f_e_[i]) / dx_ - p_w_[i] * car_[i] + src_e_[i];
-  }
-}
-
-double Quasi1dFlow::MaxWaveSpeed() const {
+double Quasi1dFlow::Primitives(const std::vector<double>& m, const std::vector<double>& q,
+                               const std::vector<double>& e, const std::vector<double>& area) {
+  PrimitivesKernel(n_, o_.gamma, m.data(), q.data(), e.data(), area.data(), rho_w_.data(),
+                   u_w_.data(), p_w_.data(), wave_.data());
+  // The check and the maximum in a loop of their own (a flag in the kernel would keep it from
+  // vectorising); the test is written so that NaN fails it.
+  bad_cell_ = -1;
   double s = 0.0;
   for (int i = 0; i < n_; ++i) {
-    const double r = rho(i), c = std::sqrt(o_.gamma * p(i) / r);
-    s = std::max(s, std::fabs(u(i)) + c);
+    s = std::max(s, wave_[i]);
+    const double r = rho_w_[i], p = p_w_[i];
+    if (!((r > 0.0) & (p > 0.0) & (r < kInf) & (p < kInf)) && bad_cell_ < 0) bad_cell_ = i;
   }
   return s;
 }
 
+template <Limiter kLimiter>
+void Quasi1dFlow::ResidualWith(double t, const std::vector<double>& fa,
+                               const std::vector<double>& ca, const std::vector<double>& car,
+                               std::vector<double>* dm, std::vector<double>* dq,
+                               std::vector<double>* de) {
+  const double g = o_.gamma;
+  const int n = n_;
+  const double *rw = rho_w_.data(), *uw = u_w_.data(), *pw = p_w_.data(), *a = fa.data();
+  double *fm = f_m_.data(), *fq = f_q_.data(), *fe = f_e_.data();
+  SlopesKernel<kLimiter>(n, rw, s_rho_.data());
+  SlopesKernel<kLimiter>(n, uw, s_u_.data());
+  SlopesKernel<kLimiter>(n, pw, s_p_.data());
+  FacesKernel(n, g, rw, uw, pw, s_rho_.data(), s_u_.data(), s_p_.data(), a, fm, fq, fe);
+  // End faces.
+  for (int side = 0; side < 2; ++side) {
+    const bool left = side == 0;
+    const int i = left ? 0 : n - 1, f = left ? 0 : n;
+    const DuctEnd end = left ? o_.left : o_.right;
+    Flux flux{};
+    if (end == DuctEnd::kWall) {
+      // The mirror state: HLLC then gives exactly zero mass and energy flux.
+      flux = left ? Hllc(g, rw[i], -uw[i], pw[i], rw[i], uw[i], pw[i])
+                  : Hllc(g, rw[i], uw[i], pw[i], rw[i], -uw[i], pw[i]);
+    } else if (end == DuctEnd::kTransmissive) {
+      flux = Physical(g, rw[i], uw[i], pw[i]);
+    } else {
+      double rb, ub, pb;
+      PortalState(left, rw[i], uw[i], pw[i], &rb, &ub, &pb);
+      flux = Physical(g, rb, ub, pb);
+    }
+    fm[f] = flux.m * a[f];
+    fq[f] = flux.q * a[f];
+    fe[f] = flux.e * a[f];
+  }
+  std::fill(src_q_.begin(), src_q_.end(), 0.0);
+  std::fill(src_e_.begin(), src_e_.end(), 0.0);
+  geometry_->Sources(t, rho_w_, u_w_, p_w_, ca, &src_q_, &src_e_);
+  DivergenceKernel(n, dx_, fm, fq, fe, pw, a, car.data(), src_q_.data(), src_e_.data(),
+                   dm->data(), dq->data(), de->data());
+}
+
+void Quasi1dFlow::Residual(double t, const std::vector<double>& fa, const std::vector<double>& ca,
+                           const std::vector<double>& car, std::vector<double>* dm,
+                           std::vector<double>* dq, std::vector<double>* de) {
+  switch (o_.limiter) {
+    case Limiter::kNone:
+      return ResidualWith<Limiter::kNone>(t, fa, ca, car, dm, dq, de);
+    case Limiter::kMinmod:
+      return ResidualWith<Limiter::kMinmod>(t, fa, ca, car, dm, dq, de);
+    case Limiter::kVanLeer:
+      return ResidualWith<Limiter::kVanLeer>(t, fa, ca, car, dm, dq, de);
+  }
+}
+
 double Quasi1dFlow::Step(double dt_max) {
-  const double dt = std::min(dt_max, o_.cfl * dx_ / MaxWaveSpeed());
+  // The state's primitives, areas and largest wave speed at t_ are those the last step (or
+  // Initialise) left, so each step computes the geometry once and the primitives twice.
+  const double dt = std::min(dt_max, o_.cfl * dx_ / max_wave_speed_);
   // Heun (SSP-RK2): U1 = U + dt R(U, t); U <- (U + U1 + dt R(U1, t + dt)) / 2.
-  Residual(t_, m_, q_, e_, &dm_, &dq_, &de_);
-  for (int i = 0; i < n_; ++i) {
-    m1_[i] = m_[i] + dt * dm_[i];
-    q1_[i] = q_[i] + dt * dq_[i];
-    e1_[i] = e_[i] + dt * de_[i];
-  }
-  Residual(t_ + dt, m1_, q1_, e1_, &dm1_, &dq1_, &de1_);
-  for (int i = 0; i < n_; ++i) {
-    m_[i] = 0.5 * (m_[i] + m1_[i] + dt * dm1_[i]);
-    q_[i] = 0.5 * (q_[i] + q1_[i] + dt * dq1_[i]);
-    e_[i] = 0.5 * (e_[i] + e1_[i] + dt * de1_[i]);
-  }
+  Residual(t_, face_area_, area_, area_rate_, &dm_, &dq_, &de_);
+  EulerKernel(n_, dt, m_.data(), dm_.data(), m1_.data());
+  EulerKernel(n_, dt, q_.data(), dq_.data(), q1_.data());
+  EulerKernel(n_, dt, e_.data(), de_.data(), e1_.data());
+  geometry_->Areas(t_ + dt, &fa_, &ca_, &car_);
+  Primitives(m1_, q1_, e1_, ca_);
+  Residual(t_ + dt, fa_, ca_, car_, &dm1_, &dq1_, &de1_);
+  AverageKernel(n_, dt, m_.data(), m1_.data(), dm1_.data());
+  AverageKernel(n_, dt, q_.data(), q1_.data(), dq1_.data());
+  AverageKernel(n_, dt, e_.data(), e1_.data(), de1_.data());
   t_ += dt;
-  geometry_->Areas(t_, &face_area_, &area_, &area_rate_);
+  // The areas at t_ + dt are the second stage's.
+  face_area_.swap(fa_);
+  area_.swap(ca_);
+  area_rate_.swap(car_);
+  max_wave_speed_ = Primitives(m_, q_, e_, area_);
   ++steps_;
   return dt;
 }
@@ -244,14 +356,9 @@ void Quasi1dFlow::Sample(double x, double* r, double* uu, double* pp) const {
 }
 
 bool Quasi1dFlow::IsPhysical(int* bad_cell) const {
-  for (int i = 0; i < n_; ++i) {
-    const double r = rho(i), pr = p(i);
-    if (!(std::isfinite(r) && std::isfinite(pr) && r > 0.0 && pr > 0.0)) {
-      *bad_cell = i;
-      return false;
-    }
-  }
-  return true;
+  if (bad_cell_ < 0) return true;
+  *bad_cell = bad_cell_;
+  return false;
 }
 
 double Quasi1dFlow::TotalMass() const {

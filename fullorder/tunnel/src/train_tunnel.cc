@@ -144,8 +144,18 @@ void TrainInTunnel::Areas(double t, std::vector<double>* face, std::vector<doubl
                           std::vector<double>* rate) const {
   const double nose = Nose(t);
   const double At = tunnel_.area_m2;
-  for (int f = 0; f <= cells_; ++f) (*face)[f] = At - TrainArea(nose - f * dx_);
-  for (int i = 0; i < cells_; ++i) {
+  // Away from the train the free area is the tunnel's: only the faces and cells the train
+  // overlaps (with a cell's margin either side) need its shape.
+  std::fill(face->begin(), face->end(), At);
+  std::fill(cell->begin(), cell->end(), At);
+  std::fill(rate->begin(), rate->end(), 0.0);
+  const double first = std::floor((nose - train_.length_m) / dx_) - 1.0;
+  const double last = std::ceil(nose / dx_) + 1.0;
+  if (last < 0.0 || first > cells_) return;
+  const int lo = static_cast<int>(std::max(0.0, first));
+  const int hi = static_cast<int>(std::min<double>(cells_, last));
+  for (int f = lo; f <= hi; ++f) (*face)[f] = At - TrainArea(nose - f * dx_);
+  for (int i = lo; i < std::min(hi + 1, cells_); ++i) {
     // Exact cell averages and their rates: the train's volume swept through the cell.
     const double a = nose - i * dx_, b = nose - (i + 1) * dx_;
     (*cell)[i] = At - (TrainVolume(a) - TrainVolume(b)) / dx_;
@@ -153,23 +163,38 @@ void TrainInTunnel::Areas(double t, std::vector<double>* face, std::vector<doubl
   }
 }
 
+namespace {
+// The tunnel wall's friction on every cell: the wall is still, so it takes momentum and does
+// no work. A kernel of restrict pointers, so that it vectorises.
+void WallFriction(int n, double k, double perimeter, const double* __restrict rho,
+                  const double* __restrict u, double* __restrict momentum) {
+  for (int i = 0; i < n; ++i) momentum[i] += k * rho[i] * std::fabs(u[i]) * u[i] * perimeter;
+}
+}  // namespace
+
 void TrainInTunnel::Sources(double t, const std::vector<double>& rho, const std::vector<double>& u,
                             const std::vector<double>&, const std::vector<double>& cell_area,
                             std::vector<double>* momentum, std::vector<double>* energy) const {
+  // -lambda/8 rho |u| u P, evaluated in this order.
+  WallFriction(cells_, -tunnel_.friction_factor / 8.0, tunnel_.perimeter_m, rho.data(), u.data(),
+               momentum->data());
   const double nose = Nose(t);
   const double L = train_.length_m, ln = train_.nose_length_m, lt = train_.tail_length_m;
-  for (int i = 0; i < cells_; ++i) {
-    const double r = rho[i], v = u[i];
-    // Tunnel wall: still, so it takes momentum and does no work.
-    double f = -tunnel_.friction_factor / 8.0 * r * std::fabs(v) * v * tunnel_.perimeter_m;
-    (*momentum)[i] += f;
+  // Only the cells whose centre lies on the train (with a cell's margin either side).
+  const double first = std::floor((nose - L) / dx_ - 0.5) - 1.0;
+  const double last = std::ceil(nose / dx_ - 0.5) + 1.0;
+  if (last < 0.0 || first >= cells_) return;
+  const int lo = static_cast<int>(std::max(0.0, first));
+  const int hi = static_cast<int>(std::min<double>(cells_ - 1, last));
+  for (int i = lo; i <= hi; ++i) {
     const double s = nose - (i + 0.5) * dx_;
     if (s <= 0.0 || s >= L) continue;
+    const double r = rho[i], v = u[i];
     // On the train the air moves at w relative to a wall that moves at V: the force f on the
     // air does work f V.
     const double w = v - speed_;
     const double shape = TrainArea(s) / train_.area_m2;
-    f = -train_.friction_factor / 8.0 * r * std::fabs(w) * w * train_.perimeter_m * shape;
+    double f = -train_.friction_factor / 8.0 * r * std::fabs(w) * w * train_.perimeter_m * shape;
     if (s < ln) f -= train_.nose_loss / ln * 0.5 * r * std::fabs(w) * w * cell_area[i];
     if (s > L - lt) f -= train_.tail_loss / lt * 0.5 * r * std::fabs(w) * w * cell_area[i];
     (*momentum)[i] += f;

@@ -101,10 +101,19 @@ class Quasi1dFlow {
   bool IsPhysical(int* bad_cell) const;
 
  private:
-  void Residual(double t, const std::vector<double>& m, const std::vector<double>& q,
-                const std::vector<double>& e, std::vector<double>* dm, std::vector<double>* dq,
+  // The primitives (rho_w_, u_w_, p_w_) of a conserved state and the largest |u| + c; records
+  // the first non-physical cell in bad_cell_.
+  double Primitives(const std::vector<double>& m, const std::vector<double>& q,
+                    const std::vector<double>& e, const std::vector<double>& area);
+  // The right-hand side at time t of the state whose primitives are in rho_w_, u_w_, p_w_,
+  // with the areas (face, cell, cell rate) at t.
+  void Residual(double t, const std::vector<double>& fa, const std::vector<double>& ca,
+                const std::vector<double>& car, std::vector<double>* dm, std::vector<double>* dq,
                 std::vector<double>* de);
-  double MaxWaveSpeed() const;
+  template <Limiter kLimiter>
+  void ResidualWith(double t, const std::vector<double>& fa, const std::vector<double>& ca,
+                    const std::vector<double>& car, std::vector<double>* dm,
+                    std::vector<double>* dq, std::vector<double>* de);
   // The boundary state of a portal end given the adjacent cell's state.
   void PortalState(bool left, double rho_i, double u_i, double p_i, double* rho_b, double* u_b,
                    double* p_b) const;
@@ -115,11 +124,13 @@ class Quasi1dFlow {
   Quasi1dOptions o_;
   double t_ = 0.0;
   long steps_ = 0;
+  double max_wave_speed_ = 0.0;  // of the state at t_
+  int bad_cell_ = -1;            // the state's first non-physical cell, -1 if none
   // Conserved per unit length: rho A, rho u A, rho E A; and the areas at time t_.
   std::vector<double> m_, q_, e_, area_, face_area_, area_rate_;
   // Workspaces, allocated once.
   std::vector<double> m1_, q1_, e1_, dm_, dq_, de_, dm1_, dq1_, de1_;
-  std::vector<double> rho_w_, u_w_, p_w_, src_q_, src_e_, fa_, ca_, car_;
+  std::vector<double> rho_w_, u_w_, p_w_, s_rho_, s_u_, s_p_, wave_, src_q_, src_e_, fa_, ca_, car_;
   std::vector<double> f_m_, f_q_, f_e_;
 };
 
