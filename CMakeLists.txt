@@ -40,6 +40,17 @@ target_include_directories(panto_gmsh INTERFACE ${GMSH_INCLUDE_DIR})
 target_link_libraries(panto_gmsh INTERFACE ${GMSH_LIBRARY})
 # The flow solver's loops run on OpenMP threads.
 find_package(OpenMP REQUIRED COMPONENTS CXX)
+# Sweeps over MPI ranks (`mpirun -n N panto sweep ...`): OpenMPI from Debian (libopenmpi-dev),
+# used when found; without it panto sweeps on threads only.
+option(PANTO_WITH_MPI "Build MPI sweeps when MPI is found" ON)
+set(PANTO_HAVE_MPI OFF)
+if(PANTO_WITH_MPI)
+  find_package(MPI COMPONENTS C)
+  if(MPI_C_FOUND)
+    set(PANTO_HAVE_MPI ON)
+  endif()
+endif()
+message(STATUS "panto: MPI sweeps ${PANTO_HAVE_MPI}")
 
 # Warnings for our own targets only.
 add_library(panto_warnings INTERFACE)

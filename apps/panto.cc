@@ -6,11 +6,13 @@
 #include <algorithm>
 #include <cstdio>
 #include <filesystem>
+#include <fstream>
 #include <iostream>
 #include <string>
 #include <vector>
 
 #include <CLI/CLI.hpp>
+#include <nlohmann/json.hpp>
 
 #include "panto/cases/case.h"
 #include "panto/cases/excitation_run.h"
@@ -19,6 +21,7 @@
 #include "panto/cases/paper_report.h"
 #include "panto/cases/rom_check.h"
 #include "panto/cases/run.h"
+#include "panto/cases/sweep.h"
 #include "panto/cases/track.h"
 #include "panto/cases/tunnel_run.h"
 #include "panto/cases/verification.h"
@@ -331,6 +334,98 @@ int RomPod(const std::string& file, const std::string& out_dir,
   return 0;
 }
 
+// `panto sweep`: a grid or hypercube of points, on threads and MPI ranks; rank 0 prints and
+// writes, the other ranks only compute.
+struct SweepArgs {
+  std::string file, out_dir, resume_dir;
+  int threads = 0, check = 0;
+  std::vector<std::string> check_dirs;
+  bool no_figures = false, quiet = false;
+};
+
+int Sweep(const SweepArgs& a) {
+  std::unique_ptr<panto::SweepTransport> transport = panto::MakeSweepTransport();
+  const bool root = transport->rank() == 0;
+  panto::SweepSpec spec;
+  panto::SweepOptions o;
+  if (!a.resume_dir.empty()) {
+    PANTO_CHECK(a.file.empty() && a.out_dir.empty(),
+                "panto sweep --resume DIR takes the sweep from DIR: give no sweep file or --out");
+    const std::string state = a.resume_dir + "/sweep_state.json";
+    PANTO_CHECK(std::filesystem::is_regular_file(state), a.resume_dir,
+                ": no sweep_state.json (not a sweep directory)");
+    nlohmann::json saved;
+    try {
+      saved = nlohmann::json::parse(std::ifstream(state));
+    } catch (const std::exception& e) {
+      throw panto::Error(state + ": not JSON: " + e.what());
+    }
+    spec = panto::ParseSweep(saved.value("sweep_text", ""), saved.value("sweep_source", ""));
+    o.out_dir = a.resume_dir;
+    o.resume = true;
+  } else {
+    PANTO_CHECK(!a.file.empty(), "panto sweep: give a sweep file (or --resume DIR)");
+    spec = panto::LoadSweep(a.file);
+    o.out_dir = a.out_dir.empty() ? (std::filesystem::path("out") / spec.name).string() : a.out_dir;
+  }
+  o.threads = a.threads;
+  o.check = a.check;
+  o.check_dirs = a.check_dirs;
+  o.figures = !a.no_figures;
+  const std::vector<panto::SweepPoint> points = panto::SweepPoints(spec);
+  if (root && !a.quiet) {
+    std::printf("panto sweep: %s (%s): %zu points of %s, %s", spec.name.c_str(),
+                spec.source.c_str(), points.size(),
+                spec.base_case.empty() ? "the built-in case" : spec.base_case.c_str(),
+                spec.aero_model.c_str());
+    for (const auto& ax : spec.axes)
+      std::printf("; %s: %zu values in [%g, %g]", ax.key.c_str(), ax.values.size(),
+                  *std::min_element(ax.values.begin(), ax.values.end()),
+                  *std::max_element(ax.values.begin(), ax.values.end()));
+    std::printf("\n%s, %d threads per rank\n", transport->Describe().c_str(),
+                panto::ResolveThreads(a.threads));
+    std::fflush(stdout);
+    // A line for every 10 % of the points, not for each of hundreds.
+    const size_t every = std::max<size_t>(1, points.size() / 10);
+    auto count = std::make_shared<size_t>(0);
+    o.progress = [every, count, n = points.size()](const std::string& line) {
+      if (line.rfind("point ", 0) == 0 && ++*count % every != 0 && *count != n) return;
+      std::printf("  %s\n", line.c_str());
+      std::fflush(stdout);
+    };
+  }
+  panto::SweepSummary r;
+  try {
+    r = panto::RunSweep(spec, o, *transport);
+  } catch (const std::exception& e) {
+    // Over several ranks a rank that stops must not leave the others waiting for its rows.
+    if (transport->size() > 1) {
+      std::fprintf(stderr, "panto: error (rank %d): %s\n", transport->rank(), e.what());
+      transport->Abort(kExitBadInput);
+    }
+    throw;
+  }
+  if (!root) return 0;
+  std::printf("%zu points: %zu ok, %zu failed, %zu errors (%zu from before --resume), %.2f s wall "
+              "(%.2f s of point time)\n",
+              r.points, r.ok, r.failed, r.errors, r.resumed, r.wall_time_s, r.point_time_sum_s);
+  for (const auto& range : r.ranges)
+    for (const char* c : {"contact_force_mean", "contact_force_std", "en50367_margin_n",
+                          "tunnel_largest_pressure_change_pa"})
+      if (range.column == c)
+        std::printf("  %-34s in [%.6g, %.6g]\n", c, range.min, range.max);
+  for (const auto& [w, n] : r.warnings)
+    std::fprintf(stderr, "panto: warning: %zu points: %s\n", n, w.c_str());
+  PrintWarnings(r.figure_warnings);
+  if (r.check) {
+    std::fputs(panto::RomCheckMarkdown(*r.check).c_str(), stdout);
+    std::printf("full-order check: %s (%s/check/)\n", r.check->all_pass() ? "all pass" : "FAILURES",
+                o.out_dir.c_str());
+  }
+  std::printf("wrote %s/\n", o.out_dir.c_str());
+  return r.failed + r.errors == 0 ? 0 : kExitFailure;
+}
+
 int Validate(const std::string& case_path, const std::vector<std::string>& overrides, bool quiet) {
   if (panto::flow::IsFlowCaseFile(case_path)) {
     const panto::flow::FlowCase c = panto::flow::LoadFlowCase(case_path, overrides);
@@ -543,6 +638,23 @@ int main(int argc, char** argv) {
   import->add_option("--out,-o", rom_out, "The snapshot file to write")->required();
   import->add_option("--name", import_name, "Case name in the file (default: the CSV's stem)");
 
+  auto* sweep = app.add_subcommand(
+      "sweep", "Run a case over a grid or Latin hypercube of key values (threads, MPI ranks)");
+  SweepArgs sweep_args;
+  sweep->add_option("sweep", sweep_args.file, "Sweep file (data/sweeps/*.yaml)");
+  sweep->add_option("--out,-o", sweep_args.out_dir, "Sweep directory (default out/<sweep>)");
+  sweep->add_option("--resume", sweep_args.resume_dir,
+                    "Continue a sweep that stopped, in its directory");
+  sweep->add_option("--threads,-j", sweep_args.threads,
+                    "Points at once on this rank (default: the usable cores)");
+  sweep->add_option("--check", sweep_args.check,
+                    "Rerun K points (the centre, the extremes) at full order and compare");
+  sweep->add_option("--check-dirs", sweep_args.check_dirs,
+                    "Full-order run directories to compare the surrogate with")
+      ->check(CLI::ExistingDirectory);
+  sweep->add_flag("--no-figures", sweep_args.no_figures, "Write no PNG figures");
+  sweep->add_flag("--quiet,-q", sweep_args.quiet, "Print only the result");
+
   auto* validate = app.add_subcommand("validate", "Check a case file without running it");
   validate->add_option("case", case_path, "Case file (YAML)")->required()->check(CLI::ExistingFile);
   validate->add_option("--set,-s", overrides, "Override a key")->take_all();
@@ -612,6 +724,7 @@ int main(int argc, char** argv) {
     }
     if (excite->parsed()) return Excite(case_path, overrides, out_dir, quiet);
     if (validate->parsed()) return Validate(case_path, overrides, quiet);
+    if (sweep->parsed()) return Sweep(sweep_args);
     if (verify->parsed()) return Verify(check_names, out_dir, list_checks);
     if (report->parsed()) return Report(report_dirs, report_file);
     if (keys->parsed()) return Keys(markdown);

@@ -16,7 +16,11 @@ add_library(panto_cases
   src/flow_run.cc
   src/paper_report.cc
   src/model_checks.cc
-  src/verification.cc)
+  src/verification.cc
+  src/sweep.cc
+  src/sweep_run.cc
+  src/sweep_output.cc
+  src/sweep_mpi.cc)
 add_library(panto::cases ALIAS panto_cases)
 set_target_properties(panto_cases PROPERTIES EXPORT_NAME cases OUTPUT_NAME panto_cases)
 target_include_directories(panto_cases PUBLIC
@@ -25,5 +29,12 @@ target_include_directories(panto_cases PUBLIC
 target_link_libraries(panto_cases PUBLIC panto::fullorder panto::rom
                       PRIVATE $<BUILD_INTERFACE:panto_warnings>)
 target_compile_definitions(panto_cases PRIVATE PANTO_VERSION="${PROJECT_VERSION}")
+# Sweeps over MPI ranks when MPI was found (the top-level CMakeLists.txt; optional).
+if(PANTO_HAVE_MPI)
+  target_link_libraries(panto_cases PRIVATE MPI::MPI_C)
+  set_source_files_properties(src/sweep_mpi.cc PROPERTIES COMPILE_DEFINITIONS PANTO_HAVE_MPI=1)
+endif()
+find_package(Threads REQUIRED)
+target_link_libraries(panto_cases PRIVATE Threads::Threads)
 install(TARGETS panto_cases EXPORT pantoTargets)
 install(DIRECTORY include/ DESTINATION ${CMAKE_INSTALL_INCLUDEDIR})

@@ -18,6 +18,7 @@ packages=(
   libfftw3-dev         # Welch power spectral densities
   libgtest-dev libgmock-dev
   libbenchmark-dev     # bench/
+  libopenmpi-dev openmpi-bin  # MPI sweeps (mpirun -n N panto sweep ...)
   gnuplot-nox          # PNG figures (pngcairo terminal)
 )
 

@@ -75,7 +75,8 @@ target_compile_options(regression_bitwise_tests PRIVATE -Wno-conversion)
 gtest_discover_tests(regression_bitwise_tests TEST_PREFIX "exact." PROPERTIES LABELS bitwise
                      DISCOVERY_TIMEOUT 60)
 
-panto_gtest(cases_tests cases/test_load_model_registry.cc cases/test_excitation.cc)
+panto_gtest(cases_tests cases/test_load_model_registry.cc cases/test_excitation.cc
+  cases/test_sweep.cc)
 
 panto_gtest(rom_tests rom/test_pod.cc rom/test_dmd.cc rom/test_surrogate.cc rom/test_field_pod.cc)
 
@@ -90,6 +91,17 @@ add_test(NAME cli.threads
          COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli/test_threads.sh $<TARGET_FILE:panto>
                  ${PROJECT_SOURCE_DIR})
 set_tests_properties(cli.threads PROPERTIES LABELS cli)
+add_test(NAME cli.sweep_resume
+         COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli/test_sweep.sh $<TARGET_FILE:panto>
+                 ${PROJECT_SOURCE_DIR})
+set_tests_properties(cli.sweep_resume PROPERTIES LABELS cli ENVIRONMENT "${panto_test_environment}")
+# The 2-rank MPI sweep (CI installs OpenMPI; the test needs panto built with MPI and mpirun).
+if(PANTO_HAVE_MPI AND MPIEXEC_EXECUTABLE)
+  add_test(NAME cli.sweep_mpi
+           COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli/test_sweep.sh $<TARGET_FILE:panto>
+                   ${PROJECT_SOURCE_DIR} mpi)
+  set_tests_properties(cli.sweep_mpi PROPERTIES LABELS cli ENVIRONMENT "${panto_test_environment}")
+endif()
 add_test(NAME cli.run_examples
          COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli/test_run_examples.sh $<TARGET_FILE:panto>
                  ${PROJECT_SOURCE_DIR})

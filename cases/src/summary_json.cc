@@ -3,6 +3,7 @@
 #include <filesystem>
 #include <fstream>
 
+#include "panto/cases/sweep.h"
 #include "panto/core/error.h"
 #include "panto/core/io.h"
 #include "panto/coupling/acceleration.h"
@@ -288,6 +289,37 @@ nlohmann::json ToJson(const RomCheckSummary& s) {
                     {"tolerance", r.tolerance},
                     {"pass", r.pass}});
   return rows;
+}
+
+nlohmann::json ToJson(const SweepSummary& s) {
+  nlohmann::json j;
+  j["sweep"] = s.name;
+  j["source"] = s.source;
+  j["base_case"] = s.base_case;
+  j["aero_model"] = s.aero_model;
+  j["sampler"] = s.sampler;
+  j["axes"] = s.axes;
+  j["status"] = s.failed + s.errors == 0 ? "success" : "some points failed";
+  j["points"] = {{"total", s.points}, {"ok", s.ok},         {"failed", s.failed},
+                 {"error", s.errors}, {"resumed", s.resumed}};
+  j["parallel"] = {{"transport", s.transport}, {"ranks", s.ranks}, {"threads_per_rank", s.threads}};
+  j["wall_time_s"] = s.wall_time_s;
+  j["point_time_sum_s"] = s.point_time_sum_s;
+  nlohmann::json ranges = nlohmann::json::object();
+  for (const auto& r : s.ranges) ranges[r.column] = {{"min", r.min}, {"max", r.max}};
+  j["ranges"] = ranges;
+  nlohmann::json warnings = nlohmann::json::array();
+  for (const auto& [w, n] : s.warnings) warnings.push_back({{"warning", w}, {"points", n}});
+  j["warnings"] = warnings;
+  j["figure_warnings"] = s.figure_warnings;
+  if (s.check) {
+    j["check"] = {{"model", s.check->model},
+                  {"points", s.check_points},
+                  {"runs", s.check->runs},
+                  {"all_pass", s.check->all_pass()},
+                  {"rows", ToJson(*s.check)}};
+  }
+  return j;
 }
 
 nlohmann::json ToJson(const ExcitationSummary& s) {

@@ -26,25 +26,19 @@ std::string ShellQuote(const std::string& text) {
 
 bool GnuplotAvailable() { return std::system("command -v gnuplot >/dev/null 2>&1") == 0; }
 
+std::string QuoteGnuplot(const std::string& text) { return Quote(text); }
+
 std::string PlotPng(const std::string& png_path, const std::vector<PlotPanel>& panels, int width_px,
                     int panel_height_px) {
-  if (!GnuplotAvailable()) return "gnuplot not found (install gnuplot-nox)";
-  const std::string temp_png = TempPathFor(png_path);
-  const std::string script_path = fs::path(png_path).replace_extension(".gp").string();
   const int height = panel_height_px * static_cast<int>(panels.size());
-
   std::string gp;
-  gp += "# Figure script written by panto; run `gnuplot " +
-        fs::path(script_path).filename().string() + "` in this folder to redraw.\n";
-  gp += "set terminal pngcairo size " + std::to_string(width_px) + "," + std::to_string(height) +
-        " font 'Sans,10'\n";
-  gp += "set output " + Quote(fs::path(png_path).filename().string()) + "\n";
   gp += "set datafile separator ','\nset datafile columnheaders\nset grid\n";
   gp += "set key top right\n";
   if (panels.size() > 1) gp += "set multiplot layout " + std::to_string(panels.size()) + ",1\n";
   for (const auto& panel : panels) {
     gp += "set title " + Quote(panel.title) + " noenhanced\n";
-    gp += "set xlabel " + Quote(panel.x_label) + "\nset ylabel " + Quote(panel.y_label) + "\n";
+    gp += "set xlabel " + Quote(panel.x_label) + " noenhanced\nset ylabel " + Quote(panel.y_label) +
+          " noenhanced\n";
     gp += panel.log_x ? "set logscale x\n" : "unset logscale x\n";
     gp += panel.log_y ? "set logscale y\nset format y '10^{%L}'\n"
                       : "unset logscale y\nset format y '%g'\n";
@@ -57,6 +51,21 @@ std::string PlotPng(const std::string& png_path, const std::vector<PlotPanel>& p
     gp += "\n";
   }
   if (panels.size() > 1) gp += "unset multiplot\n";
+  return RenderGnuplot(png_path, gp, width_px, height);
+}
+
+std::string RenderGnuplot(const std::string& png_path, const std::string& body, int width_px,
+                          int height_px) {
+  if (!GnuplotAvailable()) return "gnuplot not found (install gnuplot-nox)";
+  const std::string temp_png = TempPathFor(png_path);
+  const std::string script_path = fs::path(png_path).replace_extension(".gp").string();
+  std::string gp;
+  gp += "# Figure script written by panto; run `gnuplot " +
+        fs::path(script_path).filename().string() + "` in this folder to redraw.\n";
+  gp += "set terminal pngcairo size " + std::to_string(width_px) + "," + std::to_string(height_px) +
+        " font 'Sans,10'\n";
+  gp += "set output " + Quote(fs::path(png_path).filename().string()) + "\n";
+  gp += body;
   WriteTextFileAtomic(script_path, gp);
 
   // gnuplot writes the PNG under its final name inside a scratch copy of the script that

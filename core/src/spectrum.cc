@@ -30,6 +30,11 @@ bool WelchOptions::IsValid(std::string* error) const {
   return true;
 }
 
+std::mutex& FftwPlannerMutex() {
+  static std::mutex m;
+  return m;
+}
+
 namespace {
 // Owns an FFTW plan and its aligned buffers.
 class RealFft {
@@ -38,11 +43,15 @@ class RealFft {
     in_ = fftw_alloc_real(static_cast<size_t>(n));
     out_ = fftw_alloc_complex(static_cast<size_t>(n / 2 + 1));
     PANTO_ASSERT(in_ != nullptr && out_ != nullptr, "fftw_alloc failed");
+    const std::lock_guard<std::mutex> lock(FftwPlannerMutex());
     plan_ = fftw_plan_dft_r2c_1d(n, in_, out_, FFTW_ESTIMATE);
     PANTO_ASSERT(plan_ != nullptr, "fftw_plan_dft_r2c_1d failed for n = ", n);
   }
   ~RealFft() {
-    fftw_destroy_plan(plan_);
+    {
+      const std::lock_guard<std::mutex> lock(FftwPlannerMutex());
+      fftw_destroy_plan(plan_);
+    }
     fftw_free(in_);
     fftw_free(out_);
   }

@@ -3,6 +3,8 @@
 #include <algorithm>
 #include <cmath>
 #include <filesystem>
+#include <map>
+#include <mutex>
 
 #include "panto/core/error.h"
 #include "panto/core/keys.h"
@@ -209,6 +211,24 @@ struct RomOptions final : LoadModelOptions {
   }
 };
 
+// The surrogate of a file, read once per process and copied from memory after: a sweep builds
+// hundreds of rom models from one file, on several threads, and HDF5 (Debian's serial build)
+// must not be entered from two threads at once. The key holds the file's size and time, so a
+// file rewritten by `panto rom fit` is read again.
+Surrogate CachedSurrogate(const std::string& path) {
+  static std::mutex mutex;
+  static std::map<std::string, Surrogate> cache;
+  const std::lock_guard<std::mutex> lock(mutex);
+  std::error_code ec;
+  const auto size = fs::file_size(path, ec);
+  const auto time = fs::last_write_time(path, ec).time_since_epoch().count();
+  const std::string key = fs::absolute(path).string() + "|" + std::to_string(size) + "|" +
+                          std::to_string(static_cast<long long>(time));
+  auto it = cache.find(key);
+  if (it == cache.end()) it = cache.emplace(key, ReadSurrogate(path)).first;
+  return it->second;
+}
+
 }  // namespace
 
 void RegisterRomLoadModels(LoadModelRegistry& registry) {
@@ -224,7 +244,7 @@ void RegisterRomLoadModels(LoadModelRegistry& registry) {
     PANTO_CHECK(fs::exists(path), "aero.rom_file = ", file.empty() ? "(default)" : file, ": ", path,
                 " does not exist",
                 file.empty() ? " (bash scripts/train_default_rom.sh regenerates it)" : "");
-    return std::make_unique<SurrogateLoadModel>(ReadSurrogate(path));
+    return std::make_unique<SurrogateLoadModel>(CachedSurrogate(path));
   };
   registry.Add(std::move(rom));
 }

@@ -209,5 +209,19 @@ printf 'time_s,u_rel_mps,rho_kgm3,w_strip_support_mps,w_bracket_mps,lift_strip_s
 expect_bad rom_pod_without_fields "good.h5: 0 stored fields; a POD needs at least 2" rom pod "$work/good.h5" --out "$work/pod"
 expect_bad import_unknown_column "column 'yaw_rad' is not a snapshot input or output" snapshots import "$work/forces.csv" --out "$work/s.h5"
 
+# Sweeps: a bad sweep file is refused before any point runs, naming the axis; no sweep directory.
+printf 'sweep:\n  case: %s/data/cases/paper_tunnel_360.yaml\naxes:\n  - key: tunnel.area_m2\n    values: [60, -5]\n' "$src" >"$work/sweep_range.yaml"
+expect_bad sweep_value_out_of_range "axis tunnel.area_m2 = -5: --set: tunnel.area_m2 = -5: must be > 0" sweep "$work/sweep_range.yaml" --out "$work/sw"
+printf 'sweep:\n  case: %s/data/cases/paper_tunnel_360.yaml\naxes:\n  - key: tunnel.area_m2\n    from: 40\n    to: 80\n    count: 0\n' "$src" >"$work/sweep_count.yaml"
+expect_bad sweep_count_zero "axes[0] (tunnel.area_m2).count = 0: must be >= 1" sweep "$work/sweep_count.yaml" --out "$work/sw"
+printf 'sweep:\n  case: %s/data/cases/paper_tunnel_360.yaml\naxes:\n  - key: tunel.area_m2\n    values: [60]\n' "$src" >"$work/sweep_key.yaml"
+expect_bad sweep_unknown_key "axes[0] (tunel.area_m2): no such case key; did you mean tunnel.area_m2?" sweep "$work/sweep_key.yaml" --out "$work/sw"
+printf 'sweep:\n  case: %s/data/cases/paper_tunnel_360.yaml\naxes:\n  - key: tunnel.area_m2\n    values: []\n' "$src" >"$work/sweep_empty.yaml"
+expect_bad sweep_empty_axis "axes[0] (tunnel.area_m2).values: empty axis" sweep "$work/sweep_empty.yaml" --out "$work/sw"
+printf 'sweep:\n  case: no_such_case.yaml\naxes:\n  - key: tunnel.area_m2\n    values: [60]\n' >"$work/sweep_case.yaml"
+expect_bad sweep_missing_case "sweep.case = no_such_case.yaml" sweep "$work/sweep_case.yaml" --out "$work/sw"
+expect_bad sweep_resume_not_a_sweep "no sweep_state.json (not a sweep directory)" sweep --resume "$work"
+[ ! -e "$work/sw" ] || { echo "FAIL sweep: a refused sweep left $work/sw"; failures=$((failures + 1)); }
+
 echo "$passes passed, $failures failed"
 [ "$failures" -eq 0 ]

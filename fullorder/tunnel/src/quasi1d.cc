@@ -107,10 +107,11 @@ double Slope(Limiter limiter, double minus, double plus) {
 #else
 #define PANTO_KERNEL
 #endif
-PANTO_KERNEL void PrimitivesKernel(int n, double g, const double* __restrict m, const double* __restrict q,
-                      const double* __restrict e, const double* __restrict area,
-                      double* __restrict rw, double* __restrict uw, double* __restrict pw,
-                      double* __restrict ws) {
+PANTO_KERNEL void PrimitivesKernel(int n, double g, const double* __restrict m,
+                                   const double* __restrict q, const double* __restrict e,
+                                   const double* __restrict area, double* __restrict rw,
+                                   double* __restrict uw, double* __restrict pw,
+                                   double* __restrict ws, double* __restrict bad) {
   for (int i = 0; i < n; ++i) {
     const double r = m[i] / area[i], u = q[i] / m[i];
     const double p = (g - 1.0) * (e[i] / area[i] - 0.5 * r * u * u);
@@ -118,6 +119,8 @@ PANTO_KERNEL void PrimitivesKernel(int n, double g, const double* __restrict m, 
     uw[i] = u;
     pw[i] = p;
     ws[i] = std::fabs(u) + std::sqrt(g * p / r);
+    // 1 where the state is not physical; written so that NaN fails the test too.
+    bad[i] = (r > 0.0) & (p > 0.0) & (r < kInf) & (p < kInf) ? 0.0 : 1.0;
   }
 }
 
@@ -181,7 +184,7 @@ Quasi1dFlow::Quasi1dFlow(double x0_m, double length_m, int cells, const DuctGeom
   const size_t n = static_cast<size_t>(cells);
   for (auto* v :
        {&m_,   &q_,   &e_,   &area_,  &area_rate_, &m1_,  &q1_,    &e1_,    &dm_, &dq_, &de_,
-        &dm1_, &dq1_, &de1_, &rho_w_, &u_w_,       &p_w_, &s_rho_, &s_u_, &s_p_, &wave_, &src_q_, &src_e_, &ca_, &car_})
+        &dm1_, &dq1_, &de1_, &rho_w_, &u_w_,       &p_w_, &s_rho_, &s_u_, &s_p_, &wave_, &bad_, &src_q_, &src_e_, &ca_, &car_})
     v->assign(n, 0.0);
   for (auto* v : {&face_area_, &fa_, &f_m_, &f_q_, &f_e_}) v->assign(n + 1, 0.0);
 }
@@ -250,16 +253,18 @@ void Quasi1dFlow::PortalState(bool left, double rho_i, double u_i, double p_i, d
 double Quasi1dFlow::Primitives(const std::vector<double>& m, const std::vector<double>& q,
                                const std::vector<double>& e, const std::vector<double>& area) {
   PrimitivesKernel(n_, o_.gamma, m.data(), q.data(), e.data(), area.data(), rho_w_.data(),
-                   u_w_.data(), p_w_.data(), wave_.data());
-  // The check and the maximum in a loop of their own (a flag in the kernel would keep it from
-  // vectorising); the test is written so that NaN fails it.
+                   u_w_.data(), p_w_.data(), wave_.data(), bad_.data());
+  // The largest wave speed and the first bad cell in a loop of their own (a reduction in the
+  // kernel would keep it from vectorising).
   bad_cell_ = -1;
-  double s = 0.0;
+  double s = 0.0, any_bad = 0.0;
   for (int i = 0; i < n_; ++i) {
     s = std::max(s, wave_[i]);
-    const double r = rho_w_[i], p = p_w_[i];
-    if (!((r > 0.0) & (p > 0.0) & (r < kInf) & (p < kInf)) && bad_cell_ < 0) bad_cell_ = i;
+    any_bad += bad_[i];
   }
+  if (any_bad > 0.0)
+    for (int i = 0; i < n_ && bad_cell_ < 0; ++i)
+      if (bad_[i] > 0.0) bad_cell_ = i;
   return s;
 }
 

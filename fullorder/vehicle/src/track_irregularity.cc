@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <mutex>
 #include <numbers>
 #include <random>
 
@@ -9,6 +10,7 @@
 
 #include "panto/core/error.h"
 #include "panto/core/io.h"
+#include "panto/core/spectrum.h"
 
 namespace panto {
 
@@ -193,8 +195,12 @@ TrackProfile::TrackProfile(const TrackOptions& options, double x_begin_m, double
     slope_spectrum[k][0] = -w * spectrum[k][1];
     slope_spectrum[k][1] = w * spectrum[k][0];
   }
-  fftw_plan p1 = fftw_plan_dft_c2r_1d(n, spectrum, eta, FFTW_ESTIMATE);
-  fftw_plan p2 = fftw_plan_dft_c2r_1d(n, slope_spectrum, slope, FFTW_ESTIMATE);
+  fftw_plan p1, p2;
+  {
+    const std::lock_guard<std::mutex> lock(FftwPlannerMutex());
+    p1 = fftw_plan_dft_c2r_1d(n, spectrum, eta, FFTW_ESTIMATE);
+    p2 = fftw_plan_dft_c2r_1d(n, slope_spectrum, slope, FFTW_ESTIMATE);
+  }
   PANTO_ASSERT(p1 != nullptr && p2 != nullptr, "fftw_plan_dft_c2r_1d failed for n = ", n);
   fftw_execute(p1);
   fftw_execute(p2);
@@ -208,8 +214,11 @@ TrackProfile::TrackProfile(const TrackOptions& options, double x_begin_m, double
     eta_.push_back(eta[j % n]);
     d.push_back(slope[j % n]);
   }
-  fftw_destroy_plan(p1);
-  fftw_destroy_plan(p2);
+  {
+    const std::lock_guard<std::mutex> lock(FftwPlannerMutex());
+    fftw_destroy_plan(p1);
+    fftw_destroy_plan(p2);
+  }
   fftw_free(spectrum);
   fftw_free(slope_spectrum);
   fftw_free(eta);

@@ -18,6 +18,9 @@ nlohmann::json ToJson(const ExcitationSummary& s);
 // rom_check.json: a list of {run, quantity, unit, full_order, rom, error, error_kind,
 // tolerance, pass}.
 nlohmann::json ToJson(const RomCheckSummary& s);
+// A sweep's summary.json (panto/cases/sweep.h).
+struct SweepSummary;
+nlohmann::json ToJson(const SweepSummary& s);
 
 // The run-directory protocol shared by `panto run`, `track`, `tunnel` and `flow`: Open
 // (core/io.h: OpenRunDirectory) creates the directory and removes any old summary.json (a stale

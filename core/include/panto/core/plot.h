@@ -29,6 +29,14 @@ struct PlotPanel {
 std::string PlotPng(const std::string& png_path, const std::vector<PlotPanel>& panels,
                     int width_px = 1100, int panel_height_px = 330);
 
+// Writes `png_path`'s script (the PNG terminal and output, then `body`: the commands that draw
+// the figure, data files named relative to the figure's folder) beside it and runs it; the PNG
+// appears under its name only when gnuplot has finished. Returns "" or why there is no figure.
+std::string RenderGnuplot(const std::string& png_path, const std::string& body, int width_px,
+                          int height_px);
+// A gnuplot single-quoted string.
+std::string QuoteGnuplot(const std::string& text);
+
 // Whether gnuplot can be run.
 bool GnuplotAvailable();
 

@@ -1,6 +1,7 @@
 // Welch's averaged-periodogram estimate of a one-sided power spectral density, on FFTW.
 #pragma once
 
+#include <mutex>
 #include <span>
 #include <string>
 #include <vector>
@@ -35,6 +36,11 @@ struct Spectrum {
 // The density is scaled so that, for a rectangular window and one segment, Parseval's identity
 // sum(density) * df = mean(x^2) holds to round-off; other windows preserve it on average.
 Spectrum WelchPsd(std::span<const double> x, double dt_s, const WelchOptions& options);
+
+// FFTW's planner is not thread-safe (plans may be executed from any thread, but made and
+// destroyed one at a time): every plan in panto is made and destroyed under this lock, so that
+// runs on a sweep's threads may compute spectra and track irregularities at once.
+std::mutex& FftwPlannerMutex();
 
 // The frequencies of the local maxima of a spectrum above `f_min`, strongest first, at most
 // `count` of them.

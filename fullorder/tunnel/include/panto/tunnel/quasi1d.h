@@ -130,7 +130,7 @@ class Quasi1dFlow {
   std::vector<double> m_, q_, e_, area_, face_area_, area_rate_;
   // Workspaces, allocated once.
   std::vector<double> m1_, q1_, e1_, dm_, dq_, de_, dm1_, dq1_, de1_;
-  std::vector<double> rho_w_, u_w_, p_w_, s_rho_, s_u_, s_p_, wave_, src_q_, src_e_, fa_, ca_, car_;
+  std::vector<double> rho_w_, u_w_, p_w_, s_rho_, s_u_, s_p_, wave_, bad_, src_q_, src_e_, fa_, ca_, car_;
   std::vector<double> f_m_, f_q_, f_e_;
 };
 

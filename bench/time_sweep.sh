@@ -1,0 +1,50 @@
+#!/usr/bin/env bash
+# Whole-sweep timings against issue 24's targets:
+#   - the 306-point example data/sweeps/speed_tunnel_area.yaml under the surrogate, on 2 threads:
+#     under 60 s on 2 cores (the command's wall time, and summary.json's);
+#   - the parallel efficiency of 2 threads and of 2 MPI ranks against 1, each at least 90 %, on a
+#     54-point part of the same map (the 18 speeds times 50, 70 and 90 m^2): T1 / (2 T2).
+# Each timing ROUNDS times (default 1); the machine should be otherwise quiet.
+#
+# Usage: bash bench/time_sweep.sh [ROUNDS]
+set -eu
+here=$(cd "$(dirname "$0")/.." && pwd)
+rounds=${1:-1}
+panto=$here/build/apps/panto
+out=$(mktemp -d)
+trap 'rm -rf "$out"' EXIT
+[ -x "$panto" ] || { echo "build first: bash scripts/build.sh" >&2; exit 1; }
+export PANTO_REEXEC=0
+sed -e 's|case: ../cases/|case: '"$here"'/data/cases/|' \
+    -e '/key: tunnel.area_m2/,$d' "$here/data/sweeps/speed_tunnel_area.yaml" >"$out/part.yaml"
+cat >>"$out/part.yaml" <<'YAML'
+  - key: tunnel.area_m2
+    values: [50, 70, 90]
+YAML
+
+seconds() {  # seconds COMMAND...: the wall time of one run
+  local start end
+  start=$(date +%s.%N)
+  "$@" >"$out/log" 2>&1 || { cat "$out/log" >&2; exit 1; }
+  end=$(date +%s.%N)
+  python3 -c "print(f'{$end - $start:.2f}')"
+}
+
+for r in $(seq 1 "$rounds"); do
+  rm -rf "$out"/s*
+  full=$(seconds "$panto" sweep "$here/data/sweeps/speed_tunnel_area.yaml" --out "$out/s306" -q --threads 2)
+  points=$(python3 -c "import json; s=json.load(open('$out/s306/summary.json')); print(s['points']['ok'], s['wall_time_s'])")
+  t1=$(seconds "$panto" sweep "$out/part.yaml" --out "$out/s1" -q --threads 1 --no-figures)
+  t2=$(seconds "$panto" sweep "$out/part.yaml" --out "$out/s2" -q --threads 2 --no-figures)
+  line="round $r: 306 points on 2 threads ${full} s (ok points, sweep's own wall time: $points); 54 points: 1 thread ${t1} s, 2 threads ${t2} s, efficiency $(python3 -c "print(f'{$t1 / (2 * $t2) * 100:.1f}')") %"
+  if command -v mpirun >/dev/null; then
+    m1=$(seconds mpirun --allow-run-as-root -n 1 "$panto" sweep "$out/part.yaml" --out "$out/sm1" -q --threads 1 --no-figures)
+    m2=$(seconds mpirun --allow-run-as-root -n 2 "$panto" sweep "$out/part.yaml" --out "$out/sm2" -q --threads 1 --no-figures)
+    line+="; MPI: 1 rank ${m1} s, 2 ranks ${m2} s, efficiency $(python3 -c "print(f'{$m1 / (2 * $m2) * 100:.1f}')") %"
+    cut -d, -f1-$(($(head -1 "$out/s2/sweep.csv" | tr ',' '\n' | wc -l) - 1)) "$out/s2/sweep.csv" >"$out/a"
+    cut -d, -f1-$(($(head -1 "$out/sm2/sweep.csv" | tr ',' '\n' | wc -l) - 1)) "$out/sm2/sweep.csv" >"$out/b"
+    cmp -s "$out/a" "$out/b" && line+=" (2 ranks' sweep.csv = 2 threads', wall time aside)" || line+=" (2 ranks' sweep.csv DIFFERS)"
+  fi
+  echo "$line"
+done
+echo "targets: 306 points under 60 s; efficiencies at least 90 %"
