@@ -406,14 +406,14 @@ int Sweep(const SweepArgs& a) {
     throw;
   }
   if (!root) return 0;
-  std::printf("%zu points: %zu ok, %zu failed, %zu errors (%zu from before --resume), %.2f s wall "
-              "(%.2f s of point time)\n",
-              r.points, r.ok, r.failed, r.errors, r.resumed, r.wall_time_s, r.point_time_sum_s);
+  std::printf(
+      "%zu points: %zu ok, %zu failed, %zu errors (%zu from before --resume), %.2f s wall "
+      "(%.2f s of point time)\n",
+      r.points, r.ok, r.failed, r.errors, r.resumed, r.wall_time_s, r.point_time_sum_s);
   for (const auto& range : r.ranges)
     for (const char* c : {"contact_force_mean", "contact_force_std", "en50367_margin_n",
                           "tunnel_largest_pressure_change_pa"})
-      if (range.column == c)
-        std::printf("  %-34s in [%.6g, %.6g]\n", c, range.min, range.max);
+      if (range.column == c) std::printf("  %-34s in [%.6g, %.6g]\n", c, range.min, range.max);
   for (const auto& [w, n] : r.warnings)
     std::fprintf(stderr, "panto: warning: %zu points: %s\n", n, w.c_str());
   PrintWarnings(r.figure_warnings);
@@ -649,8 +649,9 @@ int main(int argc, char** argv) {
                     "Points at once on this rank (default: the usable cores)");
   sweep->add_option("--check", sweep_args.check,
                     "Rerun K points (the centre, the extremes) at full order and compare");
-  sweep->add_option("--check-dirs", sweep_args.check_dirs,
-                    "Full-order run directories to compare the surrogate with")
+  sweep
+      ->add_option("--check-dirs", sweep_args.check_dirs,
+                   "Full-order run directories to compare the surrogate with")
       ->check(CLI::ExistingDirectory);
   sweep->add_flag("--no-figures", sweep_args.no_figures, "Write no PNG figures");
   sweep->add_flag("--quiet,-q", sweep_args.quiet, "Print only the result");

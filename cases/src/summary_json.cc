@@ -300,8 +300,11 @@ nlohmann::json ToJson(const SweepSummary& s) {
   j["sampler"] = s.sampler;
   j["axes"] = s.axes;
   j["status"] = s.failed + s.errors == 0 ? "success" : "some points failed";
-  j["points"] = {{"total", s.points}, {"ok", s.ok},         {"failed", s.failed},
-                 {"error", s.errors}, {"resumed", s.resumed}};
+  j["points"] = {{"total", s.points},
+                 {"ok", s.ok},
+                 {"failed", s.failed},
+                 {"error", s.errors},
+                 {"resumed", s.resumed}};
   j["parallel"] = {{"transport", s.transport}, {"ranks", s.ranks}, {"threads_per_rank", s.threads}};
   j["wall_time_s"] = s.wall_time_s;
   j["point_time_sum_s"] = s.point_time_sum_s;

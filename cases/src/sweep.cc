@@ -32,19 +32,30 @@ const EnumNames<SweepKeep>& SweepKeepNames() {
 }
 
 const std::vector<std::string>& SweepResultColumns() {
-  static const std::vector<std::string> columns = {
-      "contact_force_mean",       "contact_force_std",
-      "contact_force_max",        "contact_force_min",
-      "contact_force_stat_max",   "contact_force_stat_min",
-      "loss_of_contact_percent",  "en50367_fm_limit_n",
-      "en50367_sigma_limit_n",    "en50367_margin_n",
-      "en50367_pass",             "lift_strip_support_mean",
-      "lift_strip_support_std",   "lift_bracket_mean",
-      "lift_bracket_std",         "lift_panhead_mean",
-      "lift_panhead_std",         "strip_displacement_std",
-      "strip_displacement_max",   "tunnel_nose_entry_wave_pa",
-      "tunnel_largest_pressure_change_pa", "tunnel_tsi_pass",
-      "u_rel_max_mps",            "warnings"};
+  static const std::vector<std::string> columns = {"contact_force_mean",
+                                                   "contact_force_std",
+                                                   "contact_force_max",
+                                                   "contact_force_min",
+                                                   "contact_force_stat_max",
+                                                   "contact_force_stat_min",
+                                                   "loss_of_contact_percent",
+                                                   "en50367_fm_limit_n",
+                                                   "en50367_sigma_limit_n",
+                                                   "en50367_margin_n",
+                                                   "en50367_pass",
+                                                   "lift_strip_support_mean",
+                                                   "lift_strip_support_std",
+                                                   "lift_bracket_mean",
+                                                   "lift_bracket_std",
+                                                   "lift_panhead_mean",
+                                                   "lift_panhead_std",
+                                                   "strip_displacement_std",
+                                                   "strip_displacement_max",
+                                                   "tunnel_nose_entry_wave_pa",
+                                                   "tunnel_largest_pressure_change_pa",
+                                                   "tunnel_tsi_pass",
+                                                   "u_rel_max_mps",
+                                                   "warnings"};
   return columns;
 }
 
@@ -78,8 +89,8 @@ void RefuseUnknownKeys(const YAML::Node& map, const std::vector<std::string>& al
     if (std::find(allowed.begin(), allowed.end(), key) == allowed.end()) {
       std::string list;
       for (const auto& a : allowed) list += (list.empty() ? "" : ", ") + a;
-      throw Error(where + ": unknown key " + key + DidYouMean(key, allowed) + " (allowed: " +
-                  list + ")");
+      throw Error(where + ": unknown key " + key + DidYouMean(key, allowed) + " (allowed: " + list +
+                  ")");
     }
   }
 }
@@ -105,6 +116,17 @@ int Integer(const YAML::Node& node, const std::string& where) {
 std::string Text(const YAML::Node& node, const std::string& where) {
   if (!node.IsScalar()) throw Error(where + ": must be a single value");
   return node.Scalar();
+}
+
+template <class Enum>
+Enum Choice(const YAML::Node& node, const std::string& where, const EnumNames<Enum>& names) {
+  const std::string t = Text(node, where);
+  std::string list;
+  for (const auto& [v, name] : names) {
+    if (name == t) return v;
+    list += (list.empty() ? "" : ", ") + name;
+  }
+  throw Error(where + " = " + t + ": must be one of " + list);
 }
 
 const KeyInfo* FindCaseKey(const std::vector<KeyInfo>& keys, const std::string& name) {
@@ -158,7 +180,8 @@ SweepAxis ParseAxis(const YAML::Node& node, const std::string& where,
   } else {
     if (!node["from"] || !node["to"]) throw Error(at + ": a range needs both from and to");
     const double from = Real(node["from"], at + ".from"), to = Real(node["to"], at + ".to");
-    if (to < from) throw Error(at + ": to = " + FormatReal(to) + " is below from = " + FormatReal(from));
+    if (to < from)
+      throw Error(at + ": to = " + FormatReal(to) + " is below from = " + FormatReal(from));
     if (static_cast<bool>(node["count"]) == static_cast<bool>(node["step"]))
       throw Error(at + ": a range needs exactly one of count and step");
     std::string spacing = "linear";
@@ -229,7 +252,8 @@ SweepSpec ParseSweep(const std::string& text, const std::string& source) {
   s.name = fs::path(source).stem().string();
   const std::string dir = fs::path(source).parent_path().string();
   const YAML::Node sw = root["sweep"];
-  if (!sw || !sw.IsMap()) throw Error(Where(source, "no sweep: section (the base case, the model)"));
+  if (!sw || !sw.IsMap())
+    throw Error(Where(source, "no sweep: section (the base case, the model)"));
   RefuseUnknownKeys(sw, {"case", "aero_model", "sampler", "samples", "seed", "keep", "set"},
                     source + ": sweep");
   if (sw["case"]) {
@@ -241,22 +265,11 @@ SweepSpec ParseSweep(const std::string& text, const std::string& source) {
     s.base_case = p.lexically_normal().string();
   }
   if (sw["aero_model"]) s.aero_model = Text(sw["aero_model"], source + ": sweep.aero_model");
-  if (sw["sampler"]) {
-    const std::string t = Text(sw["sampler"], source + ": sweep.sampler");
-    bool found = false;
-    for (const auto& [v, name] : SweepSamplerNames())
-      if (name == t) s.sampler = v, found = true;
-    if (!found) throw Error(source + ": sweep.sampler = " + t + ": must be grid or latin_hypercube");
-  }
+  if (sw["sampler"])
+    s.sampler = Choice(sw["sampler"], source + ": sweep.sampler", SweepSamplerNames());
   if (sw["samples"]) s.samples = Integer(sw["samples"], source + ": sweep.samples");
   if (sw["seed"]) s.seed = Integer(sw["seed"], source + ": sweep.seed");
-  if (sw["keep"]) {
-    const std::string t = Text(sw["keep"], source + ": sweep.keep");
-    bool found = false;
-    for (const auto& [v, name] : SweepKeepNames())
-      if (name == t) s.keep = v, found = true;
-    if (!found) throw Error(source + ": sweep.keep = " + t + ": must be statistics or runs");
-  }
+  if (sw["keep"]) s.keep = Choice(sw["keep"], source + ": sweep.keep", SweepKeepNames());
   std::set<std::string> set_keys;
   if (sw["set"]) {
     const YAML::Node set = sw["set"];
@@ -368,8 +381,9 @@ std::vector<std::string> PointOverrides(const SweepSpec& spec, const SweepPoint&
   std::vector<std::string> o = spec.overrides;
   for (size_t k = 0; k < spec.axes.size(); ++k) {
     const double v = point.values[k];
-    o.push_back(spec.axes[k].key + "=" +
-                (spec.axes[k].integer ? std::to_string(static_cast<long long>(v)) : FormatExact(v)));
+    o.push_back(
+        spec.axes[k].key + "=" +
+        (spec.axes[k].integer ? std::to_string(static_cast<long long>(v)) : FormatExact(v)));
   }
   return o;
 }
@@ -480,8 +494,7 @@ SweepRow RunSweepPoint(const SweepSpec& spec, const SweepPoint& point, const std
     row.status = "error";
     row.failure = std::string("unexpected: ") + e.what();
   }
-  row.wall_time_s =
-      std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  row.wall_time_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
   return row;
 }
 
@@ -557,8 +570,8 @@ std::string FormatSweepRow(const SweepRow& row) {
 SweepRow ParseSweepRow(const std::string& line, size_t axes) {
   const std::vector<std::string> f = SplitCsvLine(line);
   const size_t results = SweepResultColumns().size();
-  PANTO_CHECK(f.size() == 1 + axes + 1 + results + 3, "sweep row: ", f.size(),
-              " fields where ", 1 + axes + 1 + results + 3, " were expected");
+  PANTO_CHECK(f.size() == 1 + axes + 1 + results + 3, "sweep row: ", f.size(), " fields where ",
+              1 + axes + 1 + results + 3, " were expected");
   SweepRow row;
   row.index = static_cast<size_t>(std::stoull(f[0]));
   size_t at = 1;

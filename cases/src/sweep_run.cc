@@ -215,7 +215,25 @@ SweepSummary RunSweep(const SweepSpec& spec, const SweepOptions& options,
   const std::vector<SweepPoint> points = SweepPoints(spec);
   // Every rank validates alike (the same files, the same answer), so bad input stops them all.
   ValidateSweepPoints(spec, points);
-  const bool windowed = LoadCase(spec.base_case, PointOverrides(spec, points.front())).options.windowed();
+  const bool windowed =
+      LoadCase(spec.base_case, PointOverrides(spec, points.front())).options.windowed();
+  // The cross-check's inputs too, so that it cannot fail after hours of points: the chosen
+  // points' cases at full order, the given run directories, the surrogate file.
+  if (options.check > 0)
+    for (size_t index : ChooseCheckPoints(spec, points, static_cast<size_t>(options.check))) {
+      std::vector<std::string> o = PointOverrides(spec, points[index]);
+      o.push_back("run.aero_model=cfd");
+      try {
+        LoadCase(spec.base_case, o);
+      } catch (const Error& e) {
+        throw Error(spec.source + ": --check: " + PointName(index) +
+                    " at full order (run.aero_model = cfd): " + e.what());
+      }
+    }
+  for (const std::string& d : options.check_dirs) ReadFinishedRunSummary(d, "sweep --check-dirs");
+  if (options.check > 0 || !options.check_dirs.empty())
+    PANTO_CHECK(fs::is_regular_file(RomFileOf(spec)), "panto sweep --check: the surrogate ",
+                RomFileOf(spec), " does not exist");
 
   // Rank 0 prepares the directory and tells the others what is done, or why it stopped.
   std::string message;
@@ -275,8 +293,8 @@ SweepSummary RunSweep(const SweepSpec& spec, const SweepOptions& options,
     ++accepted;
     if (options.progress) {
       char line[256];
-      std::snprintf(line, sizeof line, "point %zu/%zu done (%s, %.2f s)",
-                    done.size() + accepted, points.size(), row.status.c_str(), row.wall_time_s);
+      std::snprintf(line, sizeof line, "point %zu/%zu done (%s, %.2f s)", done.size() + accepted,
+                    points.size(), row.status.c_str(), row.wall_time_s);
       options.progress(line);
     }
   };
@@ -339,8 +357,8 @@ SweepSummary RunSweep(const SweepSpec& spec, const SweepOptions& options,
   }
   summary.name = spec.name;
   summary.source = spec.source;
-  summary.base_case = spec.base_case.empty() ? std::string(kDefaultCase) + " (built in)"
-                                             : spec.base_case;
+  summary.base_case =
+      spec.base_case.empty() ? std::string(kDefaultCase) + " (built in)" : spec.base_case;
   summary.aero_model = spec.aero_model;
   summary.sampler = NameOf(SweepSamplerNames(), spec.sampler);
   summary.transport = transport.Describe();
@@ -372,8 +390,9 @@ SweepSummary RunSweep(const SweepSpec& spec, const SweepOptions& options,
     if (any) summary.ranges.push_back(range);
   }
   WriteSweepCsv((dir / "sweep.csv").string(), spec, rows);
-  if (options.figures) summary.figure_warnings = WriteSweepFigures(options.out_dir, spec, rows);
   CrossCheck(spec, points, options, &summary);
+  if (options.figures)
+    summary.figure_warnings = WriteSweepFigures(options.out_dir, spec, rows, summary.check_points);
   summary.wall_time_s =
       std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
   WriteJsonAtomic((dir / "summary.json").string(), ToJson(summary));

@@ -1,5 +1,7 @@
 # The pantograph in the open air over train speed, 250-420 km/h by 10 km/h (18 points), under
-# the surrogate's loads (data/surrogates/default.h5), the paper's catenary (eq. 2).
+# the surrogate's loads (data/surrogates/default.h5), the paper's catenary (eq. 2); the base
+# case is the full-order open-air case (Table 1's two-way coupling), so that `--check K` can
+# run any point at full order.
 #
 #   panto sweep data/sweeps/speed_open_air.yaml --out out/speed_open_air
 #
@@ -7,14 +9,15 @@
 # sigma and std against EN 50367's limits, which rise with v^2; the lift on the panhead grows
 # with the dynamic pressure.
 sweep:
-  case: ../cases/open_air_360_quasi_steady.yaml
+  case: ../cases/coupled_open_360.yaml
   aero_model: rom
   sampler: grid
   set:
     output.figures: false
-    # The integrator's tolerances a hundred times looser than the case's (1e-8, 1e-10): the
-    # 306 points' statistics move by at most 2e-4 of their value (docs/sweeps.md, measured
-    # against the same sweep at the case's tolerances), and a point takes 40 % less time.
+    # The integrator's tolerances a hundred times looser than the case's (1e-8, 1e-10): over
+    # the 306 points of the tunnel map the contact force's statistics move by at most 0.02 N
+    # and no verdict changes (docs/sweeps.md, measured against the same sweep at the case's
+    # tolerances), and the sweep takes 42 % less time.
     run.rel_tol: 1.0e-6
     run.abs_tol: 1.0e-8
 axes:

@@ -1,7 +1,9 @@
 # What-if over train speed and tunnel section: the paper's 480 m tunnel (data/tunnels/
 # paper_480m.yaml) and three-car train, the pantograph under the surrogate's loads
 # (data/surrogates/default.h5), speeds 250-420 km/h by 10 km/h times sections 40-120 m^2 by
-# 5 m^2: 18 x 17 = 306 points.
+# 5 m^2: 18 x 17 = 306 points. The base case is the full-order tunnel case, so that
+# `--check K` can run any point at full order; under `aero_model: rom` its coupling keys are
+# not used.
 #
 #   panto sweep data/sweeps/speed_tunnel_area.yaml --out out/speed_tunnel_area
 #
@@ -11,14 +13,15 @@
 # lift and the pressure waves; the trained air speeds (69-160 m/s) cover the map, and points
 # outside them are counted under warnings.
 sweep:
-  case: ../cases/paper_tunnel_360.yaml
+  case: ../cases/coupled_tunnel_360.yaml
   aero_model: rom
   sampler: grid
   set:
     output.figures: false
-    # The integrator's tolerances a hundred times looser than the case's (1e-8, 1e-10): the
-    # 306 points' statistics move by at most 2e-4 of their value (docs/sweeps.md, measured
-    # against the same sweep at the case's tolerances), and a point takes 40 % less time.
+    # The integrator's tolerances a hundred times looser than the case's (1e-8, 1e-10): over
+    # the 306 points of the tunnel map the contact force's statistics move by at most 0.02 N
+    # and no verdict changes (docs/sweeps.md, measured against the same sweep at the case's
+    # tolerances), and the sweep takes 42 % less time.
     run.rel_tol: 1.0e-6
     run.abs_tol: 1.0e-8
 axes:

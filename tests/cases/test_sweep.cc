@@ -39,9 +39,10 @@ std::string WriteSweep(const std::string& name, const std::string& body) {
 // Short open-air passages under the surrogate: 60 m, so that a point takes milliseconds.
 std::string SmallSweepBody(const std::string& axes, const std::string& extra = "",
                            const std::string& set_extra = "") {
-  return "sweep:\n  case: " + kData + "/cases/open_air_360_quasi_steady.yaml\n"
-         "  aero_model: rom\n" + extra +
-         "  set:\n    run.distance_m: 60\n    output.figures: false\n" + set_extra +
+  return "sweep:\n  case: " + kData +
+         "/cases/open_air_360_quasi_steady.yaml\n"
+         "  aero_model: rom\n" +
+         extra + "  set:\n    run.distance_m: 60\n    output.figures: false\n" + set_extra +
          "axes:\n" + axes;
 }
 
@@ -179,8 +180,9 @@ TEST(SweepFile, BadSweepFilesAreRefusedBeforeAnyPointRunsNamingTheAxis) {
                                "    from: 1\n    to: 2\n    count: 2\n"),
                 "give either values: [...] or from/to");
   // A combination the case refuses: a train as large as the tunnel.
-  ExpectRefused("sweep:\n  case: " + kData + "/cases/paper_tunnel_360.yaml\n  aero_model: rom\n"
-                "axes:\n  - key: train.area_m2\n    values: [11.2, 80]\n",
+  ExpectRefused("sweep:\n  case: " + kData +
+                    "/cases/paper_tunnel_360.yaml\n  aero_model: rom\n"
+                    "axes:\n  - key: train.area_m2\n    values: [11.2, 80]\n",
                 "train.area_m2 = 80");
 }
 
@@ -226,7 +228,8 @@ TEST(Sweep, ARowIsTheSingleRunOfItsPointBitForBitAndThreadsChangeNothing) {
   // And against the command line's `panto run` of one point (its summary.json).
   const SweepPoint& p = points[4];
   const std::string run_dir = TempDir("rows_cli");
-  std::string command = std::string(PANTO_BINARY) + " run " + spec.base_case + " -q --out " + run_dir;
+  std::string command =
+      std::string(PANTO_BINARY) + " run " + spec.base_case + " -q --out " + run_dir;
   for (const auto& s : PointOverrides(spec, p)) command += " --set " + s;
   ASSERT_EQ(std::system((command + " >/dev/null 2>&1").c_str()), 0) << command;
   const auto j = nlohmann::json::parse(std::ifstream(run_dir + "/summary.json"));
@@ -277,9 +280,9 @@ TEST(Sweep, AResumedSweepGivesTheSweepOfAnUninterruptedOne) {
 TEST(Sweep, APointThatFailsIsARowWithItsStatusNeverALostSweep) {
   // rel_tol = 1e-17 with abs_tol = 1e-30: CVODE refuses (too much accuracy) at t = 0, a
   // numerical failure; with abs_tol = 1e-8 the point runs.
-  const std::string path = WriteSweep(
-      "failing", SmallSweepBody("  - key: run.abs_tol\n    values: [1.0e-8, 1.0e-30]\n", "",
-                                "    run.rel_tol: 1.0e-17\n"));
+  const std::string path =
+      WriteSweep("failing", SmallSweepBody("  - key: run.abs_tol\n    values: [1.0e-8, 1.0e-30]\n",
+                                           "", "    run.rel_tol: 1.0e-17\n"));
   auto transport = MakeSweepTransport();
   SweepOptions o;
   o.out_dir = TempDir("failing");
@@ -320,8 +323,8 @@ TEST(Sweep, CheckDirsCompareTheSurrogateWithTheRunsGiven) {
   RunCase(LoadCase(kData + "/cases/open_air_360_quasi_steady.yaml",
                    {"run.distance_m=60", "output.figures=false"}),
           run_dir);
-  const std::string path = WriteSweep(
-      "check_dirs", SmallSweepBody("  - key: run.speed_mps\n    values: [90, 100]\n"));
+  const std::string path =
+      WriteSweep("check_dirs", SmallSweepBody("  - key: run.speed_mps\n    values: [90, 100]\n"));
   auto transport = MakeSweepTransport();
   SweepOptions o;
   o.out_dir = TempDir("check_dirs");
@@ -341,9 +344,10 @@ TEST(Sweep, CheckRunsTheChosenPointAtFullOrderAndComparesTheSurrogate) {
   // the 2D flow (aero_model cfd) into check/full/, then rerun with the surrogate and compared.
   const std::string path = WriteSweep(
       "check_full",
-      "sweep:\n  case: " + kData + "/cases/coupled_open_360.yaml\n  aero_model: rom\n"
-      "  set:\n    run.distance_m: 0.3\n    run.stats_skip_m: 0\n    output.figures: false\n"
-      "axes:\n  - key: run.speed_mps\n    values: [95, 100, 105]\n");
+      "sweep:\n  case: " + kData +
+          "/cases/coupled_open_360.yaml\n  aero_model: rom\n"
+          "  set:\n    run.distance_m: 0.3\n    run.stats_skip_m: 0\n    output.figures: false\n"
+          "axes:\n  - key: run.speed_mps\n    values: [95, 100, 105]\n");
   auto transport = MakeSweepTransport();
   SweepOptions o;
   o.out_dir = TempDir("check_full");

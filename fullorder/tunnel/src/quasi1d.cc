@@ -58,9 +58,9 @@ Flux Hllc(double g, double rl, double ul, double pl, double rr, double ur, doubl
 // speeds pick is kept, so that the face loop vectorises. Every expression is Hllc's, in the
 // same order, so the two give the same bits (a discarded side may divide by zero; it is
 // never chosen).
-[[gnu::always_inline]] inline void HllcSelect(double g, double rl, double ul, double pl,
-                                              double rr, double ur, double pr, double* fm,
-                                              double* fq, double* fe) {
+[[gnu::always_inline]] inline void HllcSelect(double g, double rl, double ul, double pl, double rr,
+                                              double ur, double pr, double* fm, double* fq,
+                                              double* fe) {
   const double cl = std::sqrt(g * pl / rl), cr = std::sqrt(g * pr / rr);
   const double sl = std::min(ul - cl, ur - cr), sr = std::max(ul + cl, ur + cr);
   const double El = pl / (g - 1.0) + 0.5 * rl * ul * ul;
@@ -95,7 +95,6 @@ double Slope(Limiter limiter, double minus, double plus) {
   }
   return 0.0;
 }
-
 
 // The hot loops, as functions of restrict pointers: GCC honours restrict on parameters (not on
 // local pointers), and without it the possible aliasing between the arrays stops it from
@@ -132,11 +131,11 @@ PANTO_KERNEL void SlopesKernel(int n, const double* __restrict w, double* __rest
 }
 
 // Interior faces 1..n-1: MUSCL face states, HLLC, times the face area.
-PANTO_KERNEL void FacesKernel(int n, double g, const double* __restrict rw, const double* __restrict uw,
-                 const double* __restrict pw, const double* __restrict sr,
-                 const double* __restrict su, const double* __restrict sp,
-                 const double* __restrict a, double* __restrict fm, double* __restrict fq,
-                 double* __restrict fe) {
+PANTO_KERNEL void FacesKernel(int n, double g, const double* __restrict rw,
+                              const double* __restrict uw, const double* __restrict pw,
+                              const double* __restrict sr, const double* __restrict su,
+                              const double* __restrict sp, const double* __restrict a,
+                              double* __restrict fm, double* __restrict fq, double* __restrict fe) {
   for (int f = 1; f < n; ++f) {
     const int l = f - 1, r = f;
     const double rl0 = rw[l] + 0.5 * sr[l], ul0 = uw[l] + 0.5 * su[l], pl0 = pw[l] + 0.5 * sp[l];
@@ -153,11 +152,12 @@ PANTO_KERNEL void FacesKernel(int n, double g, const double* __restrict rw, cons
 }
 
 // The right-hand sides from the face fluxes, the area terms and the sources.
-PANTO_KERNEL void DivergenceKernel(int n, double dx, const double* __restrict fm, const double* __restrict fq,
-                      const double* __restrict fe, const double* __restrict pw,
-                      const double* __restrict a, const double* __restrict car,
-                      const double* __restrict sq, const double* __restrict se,
-                      double* __restrict dm, double* __restrict dq, double* __restrict de) {
+PANTO_KERNEL void DivergenceKernel(int n, double dx, const double* __restrict fm,
+                                   const double* __restrict fq, const double* __restrict fe,
+                                   const double* __restrict pw, const double* __restrict a,
+                                   const double* __restrict car, const double* __restrict sq,
+                                   const double* __restrict se, double* __restrict dm,
+                                   double* __restrict dq, double* __restrict de) {
   for (int i = 0; i < n; ++i) {
     dm[i] = -(fm[i + 1] - fm[i]) / dx;
     dq[i] = -(fq[i + 1] - fq[i]) / dx + pw[i] * (a[i + 1] - a[i]) / dx + sq[i];
@@ -166,12 +166,12 @@ PANTO_KERNEL void DivergenceKernel(int n, double dx, const double* __restrict fm
 }
 
 // Heun's two stages: u1 = u + dt du (first); u = (u + u1 + dt du1) / 2 (second).
-PANTO_KERNEL void EulerKernel(int n, double dt, const double* __restrict u, const double* __restrict du,
-                 double* __restrict u1) {
+PANTO_KERNEL void EulerKernel(int n, double dt, const double* __restrict u,
+                              const double* __restrict du, double* __restrict u1) {
   for (int i = 0; i < n; ++i) u1[i] = u[i] + dt * du[i];
 }
 PANTO_KERNEL void AverageKernel(int n, double dt, double* __restrict u, const double* __restrict u1,
-                   const double* __restrict du1) {
+                                const double* __restrict du1) {
   for (int i = 0; i < n; ++i) u[i] = 0.5 * (u[i] + u1[i] + dt * du1[i]);
 }
 
@@ -182,9 +182,9 @@ Quasi1dFlow::Quasi1dFlow(double x0_m, double length_m, int cells, const DuctGeom
     : x0_(x0_m), dx_(length_m / cells), n_(cells), geometry_(geometry), o_(options) {
   PANTO_ASSERT(cells >= 4 && length_m > 0.0 && geometry != nullptr);
   const size_t n = static_cast<size_t>(cells);
-  for (auto* v :
-       {&m_,   &q_,   &e_,   &area_,  &area_rate_, &m1_,  &q1_,    &e1_,    &dm_, &dq_, &de_,
-        &dm1_, &dq1_, &de1_, &rho_w_, &u_w_,       &p_w_, &s_rho_, &s_u_, &s_p_, &wave_, &bad_, &src_q_, &src_e_, &ca_, &car_})
+  for (auto* v : {&m_,   &q_,   &e_,    &area_, &area_rate_, &m1_,    &q1_,  &e1_,  &dm_,
+                  &dq_,  &de_,  &dm1_,  &dq1_,  &de1_,       &rho_w_, &u_w_, &p_w_, &s_rho_,
+                  &s_u_, &s_p_, &wave_, &bad_,  &src_q_,     &src_e_, &ca_,  &car_})
     v->assign(n, 0.0);
   for (auto* v : {&face_area_, &fa_, &f_m_, &f_q_, &f_e_}) v->assign(n + 1, 0.0);
 }
@@ -251,9 +251,11 @@ void Quasi1dFlow::PortalState(bool left, double rho_i, double u_i, double p_i, d
 }
 
 double Quasi1dFlow::Primitives(const std::vector<double>& m, const std::vector<double>& q,
-                               const std::vector<double>& e, const std::vector<double>& area) {
+                               const std::vector<double>& e, const std::vector<double>& area,
+                               bool check) {
   PrimitivesKernel(n_, o_.gamma, m.data(), q.data(), e.data(), area.data(), rho_w_.data(),
                    u_w_.data(), p_w_.data(), wave_.data(), bad_.data());
+  if (!check) return 0.0;
   // The largest wave speed and the first bad cell in a loop of their own (a reduction in the
   // kernel would keep it from vectorising).
   bad_cell_ = -1;
@@ -305,8 +307,8 @@ void Quasi1dFlow::ResidualWith(double t, const std::vector<double>& fa,
   std::fill(src_q_.begin(), src_q_.end(), 0.0);
   std::fill(src_e_.begin(), src_e_.end(), 0.0);
   geometry_->Sources(t, rho_w_, u_w_, p_w_, ca, &src_q_, &src_e_);
-  DivergenceKernel(n, dx_, fm, fq, fe, pw, a, car.data(), src_q_.data(), src_e_.data(),
-                   dm->data(), dq->data(), de->data());
+  DivergenceKernel(n, dx_, fm, fq, fe, pw, a, car.data(), src_q_.data(), src_e_.data(), dm->data(),
+                   dq->data(), de->data());
 }
 
 void Quasi1dFlow::Residual(double t, const std::vector<double>& fa, const std::vector<double>& ca,
@@ -332,7 +334,9 @@ double Quasi1dFlow::Step(double dt_max) {
   EulerKernel(n_, dt, q_.data(), dq_.data(), q1_.data());
   EulerKernel(n_, dt, e_.data(), de_.data(), e1_.data());
   geometry_->Areas(t_ + dt, &fa_, &ca_, &car_);
-  Primitives(m1_, q1_, e1_, ca_);
+  // The intermediate stage's primitives; its wave speed and physicality are not needed (a bad
+  // state there shows in the step's result, which is checked).
+  Primitives(m1_, q1_, e1_, ca_, /*check=*/false);
   Residual(t_ + dt, fa_, ca_, car_, &dm1_, &dq1_, &de1_);
   AverageKernel(n_, dt, m_.data(), m1_.data(), dm1_.data());
   AverageKernel(n_, dt, q_.data(), q1_.data(), dq1_.data());

@@ -43,10 +43,10 @@ enum class SweepKeep { kStatistics, kRuns };
 const EnumNames<SweepKeep>& SweepKeepNames();
 
 struct SweepSpec {
-  std::string name;      // the sweep file's stem
-  std::string source;    // the sweep file
-  std::string text;      // as written
-  std::string base_case; // resolved path; "" = the built-in default case
+  std::string name;                    // the sweep file's stem
+  std::string source;                  // the sweep file
+  std::string text;                    // as written
+  std::string base_case;               // resolved path; "" = the built-in default case
   std::vector<std::string> overrides;  // `set:`, then run.aero_model
   std::string aero_model = "rom";
   std::vector<SweepAxis> axes;

@@ -103,8 +103,10 @@ class Quasi1dFlow {
  private:
   // The primitives (rho_w_, u_w_, p_w_) of a conserved state and the largest |u| + c; records
   // the first non-physical cell in bad_cell_.
+  // Without `check`, only the primitives (and 0 is returned).
   double Primitives(const std::vector<double>& m, const std::vector<double>& q,
-                    const std::vector<double>& e, const std::vector<double>& area);
+                    const std::vector<double>& e, const std::vector<double>& area,
+                    bool check = true);
   // The right-hand side at time t of the state whose primitives are in rho_w_, u_w_, p_w_,
   // with the areas (face, cell, cell rate) at t.
   void Residual(double t, const std::vector<double>& fa, const std::vector<double>& ca,
@@ -130,7 +132,8 @@ class Quasi1dFlow {
   std::vector<double> m_, q_, e_, area_, face_area_, area_rate_;
   // Workspaces, allocated once.
   std::vector<double> m1_, q1_, e1_, dm_, dq_, de_, dm1_, dq1_, de1_;
-  std::vector<double> rho_w_, u_w_, p_w_, s_rho_, s_u_, s_p_, wave_, bad_, src_q_, src_e_, fa_, ca_, car_;
+  std::vector<double> rho_w_, u_w_, p_w_, s_rho_, s_u_, s_p_, wave_, bad_, src_q_, src_e_, fa_, ca_,
+      car_;
   std::vector<double> f_m_, f_q_, f_e_;
 };
 
