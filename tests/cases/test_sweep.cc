@@ -282,7 +282,7 @@ TEST(Sweep, APointThatFailsIsARowWithItsStatusNeverALostSweep) {
   // numerical failure; with abs_tol = 1e-8 the point runs.
   const std::string path =
       WriteSweep("failing", SmallSweepBody("  - key: run.abs_tol\n    values: [1.0e-8, 1.0e-30]\n",
-                                           "", "    run.rel_tol: 1.0e-17\n"));
+                                           "  keep: runs\n", "    run.rel_tol: 1.0e-17\n"));
   auto transport = MakeSweepTransport();
   SweepOptions o;
   o.out_dir = TempDir("failing");
@@ -301,6 +301,11 @@ TEST(Sweep, APointThatFailsIsARowWithItsStatusNeverALostSweep) {
   const auto j = nlohmann::json::parse(std::ifstream(o.out_dir + "/summary.json"));
   EXPECT_EQ(j["points"]["failed"], 1);
   EXPECT_EQ(j["status"], "some points failed");
+  // keep: runs: each point's whole run directory, the failed one's saying so.
+  EXPECT_TRUE(fs::exists(o.out_dir + "/runs/point_000000/timeseries.csv"));
+  const auto failed =
+      nlohmann::json::parse(std::ifstream(o.out_dir + "/runs/point_000001/summary.json"));
+  EXPECT_EQ(failed["status"], "failed");
 }
 
 TEST(Sweep, CheckPointsAreTheCentreThenTheCorners) {

@@ -220,6 +220,8 @@ printf 'sweep:\n  case: %s/data/cases/paper_tunnel_360.yaml\naxes:\n  - key: tun
 expect_bad sweep_empty_axis "axes[0] (tunnel.area_m2).values: empty axis" sweep "$work/sweep_empty.yaml" --out "$work/sw"
 printf 'sweep:\n  case: no_such_case.yaml\naxes:\n  - key: tunnel.area_m2\n    values: [60]\n' >"$work/sweep_case.yaml"
 expect_bad sweep_missing_case "sweep.case = no_such_case.yaml" sweep "$work/sweep_case.yaml" --out "$work/sw"
+expect_bad sweep_no_file "panto sweep: give a sweep file (or --resume DIR)" sweep
+expect_bad sweep_bad_threads "--threads = -1: must be >= 0" sweep "$src/data/sweeps/speed_open_air.yaml" --out "$work/sw" --threads -1
 expect_bad sweep_resume_not_a_sweep "no sweep_state.json (not a sweep directory)" sweep --resume "$work"
 [ ! -e "$work/sw" ] || { echo "FAIL sweep: a refused sweep left $work/sw"; failures=$((failures + 1)); }
 
