@@ -382,8 +382,9 @@ int Sweep(const SweepArgs& a) {
       std::printf("; %s: %zu values in [%g, %g]", ax.key.c_str(), ax.values.size(),
                   *std::min_element(ax.values.begin(), ax.values.end()),
                   *std::max_element(ax.values.begin(), ax.values.end()));
-    std::printf("\n%s, %d threads per rank\n", transport->Describe().c_str(),
-                panto::ResolveThreads(a.threads));
+    std::printf("\n%s, %d threads per rank%s\n", transport->Describe().c_str(),
+                panto::ResolveThreads(a.threads),
+                panto::SweepHasMpi() ? "" : " (this panto is built without MPI)");
     std::fflush(stdout);
     // A line for every 10 % of the points, not for each of hundreds.
     const size_t every = std::max<size_t>(1, points.size() / 10);
