@@ -6,9 +6,8 @@
 #   panto sweep data/sweeps/speed_open_air.yaml --out out/speed_open_air
 #
 # Expected output: sweep.csv, summary.json and lines.png: the contact force's mean, mean +- 3
-# sigma and std against EN 50367's limits, which rise with v^2 (the std peaks near 310 km/h,
-# where the chain meets the catenary's span passing); the panhead lift's std grows with the
-# dynamic pressure.
+# sigma and std against EN 50367's limits, which rise with v^2 (the std peaks near 310 km/h;
+# why is not yet studied); the panhead lift's std grows with the dynamic pressure.
 sweep:
   case: ../cases/coupled_open_360.yaml
   aero_model: rom
