@@ -378,13 +378,10 @@ std::vector<SweepPoint> SweepPoints(const SweepSpec& spec) {
 }
 
 std::vector<std::string> PointOverrides(const SweepSpec& spec, const SweepPoint& point) {
+  // (An integer key's whole values print as integers: "%.17g" of 3.0 is "3".)
   std::vector<std::string> o = spec.overrides;
-  for (size_t k = 0; k < spec.axes.size(); ++k) {
-    const double v = point.values[k];
-    o.push_back(
-        spec.axes[k].key + "=" +
-        (spec.axes[k].integer ? std::to_string(static_cast<long long>(v)) : FormatExact(v)));
-  }
+  for (size_t k = 0; k < spec.axes.size(); ++k)
+    o.push_back(spec.axes[k].key + "=" + FormatExact(point.values[k]));
   return o;
 }
 
@@ -402,8 +399,6 @@ void ValidateSweepPoints(const SweepSpec& spec, const std::vector<SweepPoint>& p
   // then every point's whole case is checked for the rules between keys.
   for (size_t k = 0; k < spec.axes.size(); ++k) {
     for (double v : spec.axes[k].values) {
-      SweepPoint p;
-      p.values.assign(spec.axes.size(), 0.0);
       std::vector<std::string> o = spec.overrides;
       o.push_back(spec.axes[k].key + "=" + FormatExact(v));
       try {

@@ -1,11 +1,11 @@
-// The sweep's transport over MPI ranks (OpenMPI from Debian; optional at build time). Only the
-// main thread of a rank calls MPI (MPI_THREAD_FUNNELED): the point threads hand their rows to it.
+// The sweep's transports: a single process, or MPI ranks (OpenMPI from Debian; optional at build
+// time). Only the main thread of a rank calls MPI (MPI_THREAD_FUNNELED): the point threads hand
+// their rows to it.
 #include <cstdlib>
 #include <string>
 
 #include "panto/cases/sweep.h"
 #include "panto/core/error.h"
-#include "sweep_output.h"
 
 #ifdef PANTO_HAVE_MPI
 // The C interface only (OpenMPI and MPICH would otherwise pull in their C++ bindings).
@@ -17,6 +17,16 @@
 namespace panto {
 
 namespace {
+
+class LocalTransport final : public SweepTransport {
+ public:
+  int rank() const override { return 0; }
+  int size() const override { return 1; }
+  void Send(const std::string&, bool) override {}
+  bool Poll(std::string*, bool*) override { return false; }
+  void Broadcast(std::string*) override {}
+  std::string Describe() const override { return "1 process"; }
+};
 
 // Whether mpirun (or another process manager) started this process: only then is MPI started,
 // so a plain `panto sweep` never pays for, or prints anything about, MPI.
@@ -91,7 +101,7 @@ std::unique_ptr<SweepTransport> MakeSweepTransport() {
               "panto sweep: started by mpirun, but this panto was built without MPI "
               "(install libopenmpi-dev and rebuild)");
 #endif
-  return MakeLocalSweepTransport();
+  return std::make_unique<LocalTransport>();
 }
 
 }  // namespace panto

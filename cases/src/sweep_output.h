@@ -1,7 +1,6 @@
 // sweep.csv and the sweep's figures (private to cases/: panto/cases/sweep.h is the interface).
 #pragma once
 
-#include <memory>
 #include <string>
 #include <vector>
 
@@ -21,8 +20,5 @@ void WriteSweepCsv(const std::string& path, const SweepSpec& spec,
 std::vector<std::string> WriteSweepFigures(const std::string& dir, const SweepSpec& spec,
                                            const std::vector<SweepRow>& rows,
                                            const std::vector<size_t>& check_points = {});
-
-// The transport of a single process (sweep_mpi.cc uses it when there is no MPI).
-std::unique_ptr<SweepTransport> MakeLocalSweepTransport();
 
 }  // namespace panto

@@ -79,11 +79,11 @@ std::vector<size_t> PrepareDirectory(const SweepSpec& spec, const SweepOptions& 
     saved["base_case_text"] = BaseCaseText(spec);
     saved["points"] = points;
     OpenRunDirectory(options.out_dir);
-    fs::create_directories(dir / "points");
     WriteTextFileAtomic((dir / "sweep.yaml").string(), spec.text);
     WriteJsonAtomic(state.string(), saved);
   }
-  // Until the new summary is written the directory does not look finished.
+  // Until the new summary is written the directory does not look finished (a resumed one
+  // keeps the summary and sweep.csv of no earlier run).
   std::error_code ec;
   fs::remove(dir / "summary.json", ec);
   fs::remove(dir / "sweep.csv", ec);
@@ -397,24 +397,6 @@ SweepSummary RunSweep(const SweepSpec& spec, const SweepOptions& options,
       std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
   WriteJsonAtomic((dir / "summary.json").string(), ToJson(summary));
   return summary;
-}
-
-// ---- the transport of a single process
-
-namespace {
-class LocalTransport final : public SweepTransport {
- public:
-  int rank() const override { return 0; }
-  int size() const override { return 1; }
-  void Send(const std::string&, bool) override {}
-  bool Poll(std::string*, bool*) override { return false; }
-  void Broadcast(std::string*) override {}
-  std::string Describe() const override { return "1 process"; }
-};
-}  // namespace
-
-std::unique_ptr<SweepTransport> MakeLocalSweepTransport() {
-  return std::make_unique<LocalTransport>();
 }
 
 }  // namespace panto
