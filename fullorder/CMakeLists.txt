@@ -28,6 +28,8 @@ add_library(panto_fullorder
   flow/src/cfd_aero.cc
   flow/src/gmsh_mesh.cc
   flow/src/flow_solver.cc
+  flow/src/flow_residual.cc
+  flow/src/flow_time.cc
   flow/src/flow_output.cc
   flow/src/flow_case.cc)
 add_library(panto::fullorder ALIAS panto_fullorder)
