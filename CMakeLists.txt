@@ -64,6 +64,7 @@ add_subdirectory(core)
 add_subdirectory(fullorder)
 add_subdirectory(rom)
 add_subdirectory(cases)
+add_subdirectory(calibration)
 add_subdirectory(apps)
 
 if(PANTO_BUILD_TESTS)

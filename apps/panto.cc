@@ -14,6 +14,7 @@
 #include <CLI/CLI.hpp>
 #include <nlohmann/json.hpp>
 
+#include "panto/calibration/calibration.h"
 #include "panto/cases/case.h"
 #include "panto/cases/excitation_run.h"
 #include "panto/cases/flow_run.h"
@@ -334,6 +335,62 @@ int RomPod(const std::string& file, const std::string& out_dir,
   return 0;
 }
 
+// `panto calibrate`: the parameters that reproduce measured statistics, and how well the
+// measurements determine them.
+struct CalibrateArgs {
+  std::string file, out_dir;
+  int threads = 0;
+  bool no_figures = false, quiet = false;
+};
+
+int Calibrate(const CalibrateArgs& a) {
+  const panto::CalibrationSpec spec = panto::LoadCalibration(a.file);
+  panto::CalibrationOptions o;
+  o.out_dir = a.out_dir.empty() ? (std::filesystem::path("out") / spec.name).string() : a.out_dir;
+  o.threads = a.threads;
+  o.figures = !a.no_figures;
+  if (!a.quiet) {
+    std::printf(
+        "panto calibrate: %s: %zu parameter(s) to %zu statistic(s) of %zu case(s), "
+        "global %s then Ceres, %d thread(s)\n",
+        spec.source.c_str(), spec.parameters.size(), spec.residuals(), spec.cases.size(),
+        panto::NameOf(panto::GlobalMethodNames(), spec.global).c_str(),
+        panto::ResolveThreads(a.threads));
+    std::fflush(stdout);
+    // The global stage's lines every 20 evaluations, each Ceres iteration.
+    o.progress = [](const std::string& line) {
+      std::printf("  %s\n", line.c_str());
+      std::fflush(stdout);
+    };
+  }
+  const panto::CalibrationResult r = panto::Calibrate(spec, o);
+  std::printf("%s: chi^2 = %.6g (start %.6g), %d dof%s; %zu evaluations (%zu failed), %.1f s\n",
+              r.status.c_str(), r.chi_square, r.chi_square_start, r.dof,
+              r.p_value ? (", p = " + panto::FormatReal(*r.p_value)).c_str() : "", r.evaluations,
+              r.failed_evaluations, r.wall_time_s);
+  for (const auto& e : r.parameters) {
+    if (e.std)
+      std::printf("  %-40s %12.6g +- %-10.3g 95%% [%.6g, %.6g]%s\n", e.key.c_str(), e.value, *e.std,
+                  e.ci95_low, e.ci95_high,
+                  e.bound_hit.empty() ? "" : ("  at its " + e.bound_hit).c_str());
+    else
+      std::printf("  %-40s %12.6g (not identifiable)\n", e.key.c_str(), e.value);
+  }
+  for (const auto& n : r.non_identifiable)
+    std::printf("  not identifiable: %s\n", n.Describe().c_str());
+  for (const auto& s : r.statistics) {
+    const std::string name =
+        (spec.cases.size() > 1 ? "cases[" + std::to_string(s.case_index) + "] " : "") + s.name;
+    std::printf("  %-34s measured %10.6g +- %-8.3g fitted %10.6g (%+.2f sigma)\n", name.c_str(),
+                s.measured, s.sigma, s.fitted, s.residual_sigmas);
+  }
+  if (!r.message.empty())
+    std::fprintf(stderr, "panto: calibration %s: %s\n", r.status.c_str(), r.message.c_str());
+  PrintWarnings(r.warnings);
+  std::printf("wrote %s/\n", o.out_dir.c_str());
+  return r.ok() ? 0 : kExitFailure;
+}
+
 // `panto sweep`: a grid or hypercube of points, on threads and MPI ranks; rank 0 prints and
 // writes, the other ranks only compute.
 struct SweepArgs {
@@ -639,6 +696,18 @@ int main(int argc, char** argv) {
   import->add_option("--out,-o", rom_out, "The snapshot file to write")->required();
   import->add_option("--name", import_name, "Case name in the file (default: the CSV's stem)");
 
+  auto* calibrate = app.add_subcommand(
+      "calibrate", "Fit case parameters to measured contact-force statistics (NLopt, Ceres)");
+  CalibrateArgs calibrate_args;
+  calibrate
+      ->add_option("calibration", calibrate_args.file, "Calibration file (data/calibration/*.yaml)")
+      ->required();
+  calibrate->add_option("--out,-o", calibrate_args.out_dir,
+                        "Calibration directory (default out/<calibration>)");
+  calibrate->add_option("--threads,-j", calibrate_args.threads,
+                        "Passages run at once (default: the usable cores)");
+  calibrate->add_flag("--no-figures", calibrate_args.no_figures, "Write no PNG figures");
+  calibrate->add_flag("--quiet,-q", calibrate_args.quiet, "Print only the result");
   auto* sweep = app.add_subcommand(
       "sweep", "Run a case over a grid or Latin hypercube of key values (threads, MPI ranks)");
   SweepArgs sweep_args;
@@ -727,6 +796,7 @@ int main(int argc, char** argv) {
     if (excite->parsed()) return Excite(case_path, overrides, out_dir, quiet);
     if (validate->parsed()) return Validate(case_path, overrides, quiet);
     if (sweep->parsed()) return Sweep(sweep_args);
+    if (calibrate->parsed()) return Calibrate(calibrate_args);
     if (verify->parsed()) return Verify(check_names, out_dir, list_checks);
     if (report->parsed()) return Report(report_dirs, report_file);
     if (keys->parsed()) return Keys(markdown);

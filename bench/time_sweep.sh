@@ -31,13 +31,8 @@ if [ "$size" = full ]; then
 fi
 n_part=$(python3 -c "print(54 if '$size' != 'full' else 306)")
 
-seconds() {  # seconds COMMAND...: the wall time of one run
-  local start end
-  start=$(date +%s.%N)
-  "$@" >"$out/log" 2>&1 || { cat "$out/log" >&2; exit 1; }
-  end=$(date +%s.%N)
-  python3 -c "print(f'{$end - $start:.2f}')"
-}
+# shellcheck source=bench/timing.sh
+. "$here/bench/timing.sh"
 
 for r in $(seq 1 "$rounds"); do
   rm -rf "$out"/s*

@@ -20,7 +20,8 @@ add_library(panto_cases
   src/sweep.cc
   src/sweep_run.cc
   src/sweep_output.cc
-  src/sweep_mpi.cc)
+  src/sweep_mpi.cc
+  src/study_file.cc)
 add_library(panto::cases ALIAS panto_cases)
 set_target_properties(panto_cases PROPERTIES EXPORT_NAME cases OUTPUT_NAME panto_cases)
 target_include_directories(panto_cases PUBLIC

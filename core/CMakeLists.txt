@@ -38,5 +38,7 @@ target_link_libraries(panto_core
   PRIVATE $<BUILD_INTERFACE:panto_warnings> hdf5::hdf5_cpp hdf5::hdf5 PkgConfig::FFTW3
           SUNDIALS::cvode SUNDIALS::nvecserial SUNDIALS::sunmatrixdense
           SUNDIALS::sunlinsoldense SUNDIALS::sunnonlinsolfixedpoint)
+find_package(Threads REQUIRED)
+target_link_libraries(panto_core PRIVATE Threads::Threads)
 install(TARGETS panto_core EXPORT pantoTargets)
 install(DIRECTORY include/ DESTINATION ${CMAKE_INSTALL_INCLUDEDIR})

@@ -5,6 +5,8 @@
 #   regression/    the example cases' key numbers against reviewed answer files
 #   cases/         the composition root: load models registered from outside the model layers
 #   rom/           the reduced models against systems with known answers, and their files
+#   calibration/   parameters recovered from panto's own statistics, interval coverage,
+#                  identifiability, bad calibration files
 #   cli/           the command line: bad input gives one line, exit 2, no complete-looking output;
 #                  the layers' include directions
 # Every test here runs in the default suite; anything longer than a minute carries the label
@@ -77,6 +79,10 @@ gtest_discover_tests(regression_bitwise_tests TEST_PREFIX "exact." PROPERTIES LA
 
 panto_gtest(cases_tests cases/test_load_model_registry.cc cases/test_excitation.cc
   cases/test_sweep.cc)
+
+# The coverage test fits 100 noisy replicates: about a minute on one thread.
+panto_gtest(calibration_tests calibration/test_calibration.cc)
+target_link_libraries(calibration_tests PRIVATE panto::calibration)
 
 panto_gtest(rom_tests rom/test_pod.cc rom/test_dmd.cc rom/test_surrogate.cc rom/test_field_pod.cc)
 

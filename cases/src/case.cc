@@ -97,6 +97,10 @@ void BindKeys(KeySchema& schema, CaseOptions* o) {
   BindKeys(schema, &o->carbody);
   schema.Section("aero",
                  "Parameters of the aerodynamic load models (run.aero_model chooses the model).");
+  schema.Real("aero.lift_scale", &o->aero_lift_scale, "", Range::Any(),
+              "factor on every body's lift from the chosen instantaneous model (none, "
+              "prescribed, quasi_steady, rom); 1 = the model's own. Windowed models (cfd) "
+              "take 1 only");
   BindCouplingKeys(schema, &o->coupling);
   o->aero_models.BindKeys(schema);  // each model's keys, under aero and coupling
   BindKeys(schema, &o->excitation);
@@ -107,6 +111,13 @@ bool CaseOptions::IsValid(std::string* error) const {
   if (!pantograph.IsValid(error) || !catenary.IsValid(error) || !carbody.IsValid(error))
     return false;
   if (!aero_model_options().IsValid(error) || !excitation.IsValid(error)) return false;
+  if (aero_lift_scale != 1.0 && windowed()) {
+    *error = "aero.lift_scale = " + FormatReal(aero_lift_scale) +
+             ": run.aero_model = " + run.aero_model +
+             " gives the flow's own loads; the scale applies to instantaneous "
+             "models only";
+    return false;
+  }
   if (run.inflow == InflowKind::kTunnel && !CheckTrainTunnel(tunnel, train, run.distance_m, error))
     return false;
   if (run.output_dt_s > run.duration_s() / 4) {

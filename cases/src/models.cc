@@ -227,6 +227,41 @@ LoadModelContext LoadModelContextOf(const Case& c, const InflowState& inflow0) {
   return context;
 }
 
+namespace {
+
+// aero.lift_scale on an instantaneous model: every body's lift times the factor; the model's
+// state, if any, is its own.
+class ScaledAeroLoadModel : public AeroLoadModel {
+ public:
+  ScaledAeroLoadModel(std::unique_ptr<AeroLoadModel> model, double scale)
+      : model_(std::move(model)), scale_(scale) {}
+  std::string name() const override { return model_->name(); }
+  AeroForces Evaluate(double t_s, double x_m, const AeroKinematics& kinematics,
+                      const InflowState& inflow) const override {
+    return Scaled(model_->Evaluate(t_s, x_m, kinematics, inflow));
+  }
+  int state_size() const override { return model_->state_size(); }
+  void StartState(const InflowState& inflow, double* state) const override {
+    model_->StartState(inflow, state);
+  }
+  AeroForces EvaluateWithState(double t_s, double x_m, const AeroKinematics& kinematics,
+                               const InflowState& inflow, const double* state,
+                               double* state_rate) const override {
+    return Scaled(model_->EvaluateWithState(t_s, x_m, kinematics, inflow, state, state_rate));
+  }
+  std::vector<std::string> Warnings() const override { return model_->Warnings(); }
+
+ private:
+  AeroForces Scaled(AeroForces f) const {
+    for (double& lift : f.lift_n) lift *= scale_;
+    return f;
+  }
+  std::unique_ptr<AeroLoadModel> model_;
+  double scale_;
+};
+
+}  // namespace
+
 AeroModels MakeAeroModels(const Case& c, const InflowState& inflow0) {
   const LoadModelEntry& entry = LoadModels().Get(c.options.run.aero_model, "run.aero_model");
   const LoadModelContext context = LoadModelContextOf(c, inflow0);
@@ -235,6 +270,9 @@ AeroModels MakeAeroModels(const Case& c, const InflowState& inflow0) {
     models.windowed = entry.make_windowed(c.options.aero_model_options(), context);
   else
     models.instantaneous = entry.make(c.options.aero_model_options(), context);
+  if (models.instantaneous && c.options.aero_lift_scale != 1.0)
+    models.instantaneous = std::make_unique<ScaledAeroLoadModel>(std::move(models.instantaneous),
+                                                                 c.options.aero_lift_scale);
   return models;
 }
 

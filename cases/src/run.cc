@@ -1,7 +1,9 @@
 #include "panto/cases/run.h"
 
+#include <algorithm>
 #include <cmath>
 #include <filesystem>
+#include <limits>
 #include <numbers>
 #include <span>
 
@@ -156,13 +158,12 @@ void WriteSpectraAndPhase(const std::string& out_dir, const Case& c, const Passa
 struct RunModels {
   std::unique_ptr<Pantograph> pantograph;
   std::unique_ptr<Catenary> catenary;
-  RoofSource roof;
-  InflowSource inflow;
+  std::shared_ptr<const PassageInputs> inputs;
   AeroModels aero;
   std::string failure;
 };
 
-RunModels BuildRunModels(const Case& c) {
+RunModels BuildRunModels(const Case& c, std::shared_ptr<const PassageInputs> inputs) {
   const CaseOptions& o = c.options;
   RunModels m;
   PantographOptions pantograph_options = o.pantograph;
@@ -170,17 +171,9 @@ RunModels BuildRunModels(const Case& c) {
   if (o.run.aero_model == "none") pantograph_options.articulated.bar_drag = false;
   m.pantograph = MakePantograph(pantograph_options);
   m.catenary = std::make_unique<Catenary>(o.catenary);
-  m.roof = MakeRoofSource(c);
-  if (!m.roof.outcome.ok) {
-    m.failure = m.roof.outcome.failure;
-    return m;
-  }
-  m.inflow = MakeInflowSource(c);
-  if (!m.inflow.outcome.ok) {
-    m.failure = m.inflow.outcome.failure;
-    return m;
-  }
-  m.aero = MakeAeroModels(c, m.inflow.flow->InflowAt(0.0));
+  m.inputs = inputs ? std::move(inputs) : BuildPassageInputs(c);
+  m.failure = m.inputs->failure();
+  if (m.failure.empty()) m.aero = MakeAeroModels(c, m.inputs->inflow.flow->InflowAt(0.0));
   return m;
 }
 
@@ -192,8 +185,8 @@ RunResult FailedBeforeThePassage(const Case& c, const RunModels& m, const std::s
   passage.termination = PassageSummary::Termination::kFailure;
   passage.message = m.failure;
   result.summary = SummarizePassage(c, result.series, passage);
-  result.summary.carbody_info = m.roof.info;
-  result.summary.inflow_info = m.inflow.info;
+  result.summary.carbody_info = m.inputs->roof.info;
+  result.summary.inflow_info = m.inputs->inflow.info;
   if (!out_dir.empty()) {
     OpenRunDirectory(out_dir);
     CloseRunDirectory(out_dir, c.text, ToJson(result.summary));
@@ -318,9 +311,80 @@ RunSummary SummarizePassage(const Case& c, const PassageSeries& series,
   return r;
 }
 
-RunResult RunCase(const Case& c, const std::string& out_dir, bool progress, bool resume) {
+std::map<std::string, double> RunStatistics(const RunResult& r) {
+  const RunSummary& s = r.summary;
+  std::map<std::string, double> out;
+  if (s.contact_force) {
+    const auto& cf = s.contact_force->stats;
+    out["contact_force_mean"] = cf.basic.mean;
+    out["contact_force_std"] = cf.basic.std;
+    out["contact_force_max"] = cf.basic.max;
+    out["contact_force_min"] = cf.basic.min;
+    out["contact_force_stat_max"] = cf.stat_max;
+    out["contact_force_stat_min"] = cf.stat_min;
+    out["loss_of_contact_percent"] = cf.loss_percent;
+    if (s.en50367) {
+      const auto& en = *s.en50367;
+      out["en50367_fm_limit_n"] = en.fm_limit_n;
+      out["en50367_sigma_limit_n"] = en.sigma_limit_n;
+      out["en50367_margin_n"] =
+          std::min(en.fm_limit_n - cf.basic.mean, en.sigma_limit_n - cf.basic.std);
+      // A failed run has no verdict.
+      out["en50367_pass"] =
+          s.ok() ? (en.pass ? 1.0 : 0.0) : std::numeric_limits<double>::quiet_NaN();
+    }
+  }
+  for (const char* name : {"lift_strip_support", "lift_bracket", "lift_panhead"}) {
+    if (const SignalSummary* sig = s.Signal(name)) {
+      out[std::string(name) + "_mean"] = sig->stats.mean;
+      out[std::string(name) + "_std"] = sig->stats.std;
+    }
+  }
+  if (const SignalSummary* sig = s.Signal("strip_displacement")) {
+    out["strip_displacement_mean"] = sig->stats.mean;
+    out["strip_displacement_std"] = sig->stats.std;
+    out["strip_displacement_max"] = sig->stats.max;
+    out["strip_displacement_min"] = sig->stats.min;
+  }
+  if (s.inflow_info.tunnel) {
+    const TunnelReport& t = *s.inflow_info.tunnel;
+    double wave = std::numeric_limits<double>::quiet_NaN();
+    for (const auto& p : t.probes)
+      wave = std::isnan(wave) ? p.nose_entry_wave_pa : std::max(wave, p.nose_entry_wave_pa);
+    out["tunnel_nose_entry_wave_pa"] = wave;
+    out["tunnel_largest_pressure_change_pa"] = t.largest_pressure_change_pa;
+    out["tunnel_tsi_pass"] = t.tsi_pass ? 1.0 : 0.0;
+  }
+  if (!r.series.u_rel_mps.empty())
+    out["u_rel_max_mps"] = *std::max_element(r.series.u_rel_mps.begin(), r.series.u_rel_mps.end());
+  out["warnings"] = static_cast<double>(s.warnings.size());
+  return out;
+}
+
+std::string PassageInputs::failure() const {
+  if (!roof.outcome.ok) return roof.outcome.failure;
+  if (!inflow.outcome.ok) return inflow.outcome.failure;
+  return "";
+}
+
+std::shared_ptr<const PassageInputs> BuildPassageInputs(const Case& c) {
+  auto inputs = std::make_shared<PassageInputs>();
+  inputs->roof = MakeRoofSource(c);
+  // A failed roof leaves the inflow unbuilt: the run stops there.
+  if (inputs->roof.outcome.ok) inputs->inflow = MakeInflowSource(c);
+  return inputs;
+}
+
+bool PassageInputsDependOn(const std::string& key) {
+  for (const char* section : {"run.", "carbody.", "tunnel.", "train.", "air."})
+    if (key.rfind(section, 0) == 0) return true;
+  return false;
+}
+
+RunResult RunCase(const Case& c, const std::string& out_dir, bool progress, bool resume,
+                  std::shared_ptr<const PassageInputs> inputs) {
   const CaseOptions& o = c.options;
-  RunModels m = BuildRunModels(c);
+  RunModels m = BuildRunModels(c, std::move(inputs));
   if (!m.failure.empty()) return FailedBeforeThePassage(c, m, out_dir);
   const bool windowed = static_cast<bool>(m.aero.windowed);
   const std::string checkpoint = (fs::path(out_dir) / "checkpoint.h5").string();
@@ -340,8 +404,8 @@ RunResult RunCase(const Case& c, const std::string& out_dir, bool progress, bool
   po.progress = progress;
   const NoAeroLoads no_loads;  // windowed: the model gives the loads through the driver
   const PassageModels models{m.pantograph.get(), m.catenary.get(),
-                             windowed ? &no_loads : m.aero.instantaneous.get(), m.roof.base.get(),
-                             m.inflow.flow.get()};
+                             windowed ? &no_loads : m.aero.instantaneous.get(),
+                             m.inputs->roof.base.get(), m.inputs->inflow.flow.get()};
   if (windowed) {
     const WindowedPassageSummary w =
         RunWindowed(c, m, models, po, out_dir, resume, progress, &result.series);
@@ -354,8 +418,8 @@ RunResult RunCase(const Case& c, const std::string& out_dir, bool progress, bool
     result.summary.warnings = m.aero.instantaneous->Warnings();
   }
   RunSummary& summary = result.summary;
-  summary.carbody_info = m.roof.info;
-  summary.inflow_info = m.inflow.info;
+  summary.carbody_info = m.inputs->roof.info;
+  summary.inflow_info = m.inputs->inflow.info;
   std::string equivalent_yaml;
   summary.pantograph_info = LinkageInfo(*m.pantograph, c, &equivalent_yaml);
   if (out_dir.empty()) return result;

@@ -12,6 +12,7 @@
 #include <yaml-cpp/yaml.h>
 
 #include "panto/cases/run.h"
+#include "panto/cases/study_file.h"
 #include "panto/cases/sweep.h"
 #include "panto/core/error.h"
 #include "panto/core/io.h"
@@ -64,79 +65,21 @@ namespace {
 constexpr size_t kMaxPoints = 1000000;  // a sweep larger than this is a typo, not a study
 const double kNaN = std::numeric_limits<double>::quiet_NaN();
 
-// ---- reading the sweep file
+using study::Choice;
+using study::DidYouMean;
+using study::FormatExact;
+using study::Integer;
+using study::Real;
+using study::RefuseUnknownKeys;
+using study::Text;
 
 std::string Where(const std::string& source, const std::string& what) {
   return source + ": " + what;
 }
 
-// The nearest of `choices` to `name` in spelling, as "; did you mean X?" (or "").
-std::string DidYouMean(const std::string& name, const std::vector<std::string>& choices) {
-  std::string best;
-  int best_d = 1 << 30;
-  for (const auto& c : choices) {
-    const int d = EditDistance(name, c);
-    if (d < best_d) best_d = d, best = c;
-  }
-  if (best.empty() || best_d > std::max<int>(3, static_cast<int>(name.size()) / 3)) return "";
-  return "; did you mean " + best + "?";
-}
+// ---- reading the sweep file
 
-void RefuseUnknownKeys(const YAML::Node& map, const std::vector<std::string>& allowed,
-                       const std::string& where) {
-  for (const auto& kv : map) {
-    const std::string key = kv.first.as<std::string>();
-    if (std::find(allowed.begin(), allowed.end(), key) == allowed.end()) {
-      std::string list;
-      for (const auto& a : allowed) list += (list.empty() ? "" : ", ") + a;
-      throw Error(where + ": unknown key " + key + DidYouMean(key, allowed) + " (allowed: " + list +
-                  ")");
-    }
-  }
-}
-
-double Real(const YAML::Node& node, const std::string& where) {
-  if (!node.IsScalar()) throw Error(where + ": must be a number");
-  const std::string text = node.Scalar();
-  char* end = nullptr;
-  const double v = std::strtod(text.c_str(), &end);
-  if (text.empty() || end == text.c_str() || *end != '\0')
-    throw Error(where + " = " + text + ": not a number");
-  if (!std::isfinite(v)) throw Error(where + " = " + text + ": must be finite");
-  return v;
-}
-
-int Integer(const YAML::Node& node, const std::string& where) {
-  const double v = Real(node, where);
-  if (v != std::floor(v) || std::fabs(v) > 1e9)
-    throw Error(where + " = " + node.Scalar() + ": must be a whole number");
-  return static_cast<int>(v);
-}
-
-std::string Text(const YAML::Node& node, const std::string& where) {
-  if (!node.IsScalar()) throw Error(where + ": must be a single value");
-  return node.Scalar();
-}
-
-template <class Enum>
-Enum Choice(const YAML::Node& node, const std::string& where, const EnumNames<Enum>& names) {
-  const std::string t = Text(node, where);
-  std::string list;
-  for (const auto& [v, name] : names) {
-    if (name == t) return v;
-    list += (list.empty() ? "" : ", ") + name;
-  }
-  throw Error(where + " = " + t + ": must be one of " + list);
-}
-
-const KeyInfo* FindCaseKey(const std::vector<KeyInfo>& keys, const std::string& name) {
-  for (const auto& k : keys)
-    if (k.name == name) return &k;
-  return nullptr;
-}
-
-SweepAxis ParseAxis(const YAML::Node& node, const std::string& where,
-                    const std::vector<KeyInfo>& keys) {
+SweepAxis ParseAxis(const YAML::Node& node, const std::string& where, const KeySchema& keys) {
   if (!node.IsMap()) throw Error(where + ": an axis is a map with key and values or from/to");
   RefuseUnknownKeys(node, {"key", "values", "from", "to", "count", "step", "spacing", "unit"},
                     where);
@@ -144,14 +87,16 @@ SweepAxis ParseAxis(const YAML::Node& node, const std::string& where,
   SweepAxis a;
   a.key = Text(node["key"], where + ".key");
   const std::string at = where + " (" + a.key + ")";
-  const KeyInfo* info = FindCaseKey(keys, a.key);
+  long element = -1;  // an element of a list of reals: pantograph.masses_kg[0]
+  const KeyInfo* info = keys.Lookup(a.key, &element);
   if (!info) {
     std::vector<std::string> names;
-    for (const auto& k : keys) names.push_back(k.name);
+    for (const auto& k : keys.Keys()) names.push_back(k.name);
     throw Error(at + ": no such case key" + DidYouMean(a.key, names) + " (panto keys lists them)");
   }
-  if (info->kind != KeyKind::kReal && info->kind != KeyKind::kInteger)
-    throw Error(at + ": a " + ToString(info->kind) + " key; an axis varies a number");
+  if (element < 0 && info->kind != KeyKind::kReal && info->kind != KeyKind::kInteger)
+    throw Error(at + ": a " + ToString(info->kind) + " key; an axis varies a number" +
+                (info->kind == KeyKind::kRealList ? " (one element: " + a.key + "[0])" : ""));
   a.integer = info->kind == KeyKind::kInteger;
   double divisor = 1.0;  // written value / divisor = SI value
   if (node["unit"]) {
@@ -225,25 +170,13 @@ SweepAxis ParseAxis(const YAML::Node& node, const std::string& where,
   return a;
 }
 
-// 17 significant digits: read back, the same double.
-std::string FormatExact(double v) {
-  char buffer[40];
-  std::snprintf(buffer, sizeof buffer, "%.17g", v);
-  return buffer;
-}
-
 // Uniform in [0, 1) from 53 bits of the generator: the same numbers on every platform.
 double Uniform(std::mt19937_64& rng) { return static_cast<double>(rng() >> 11) * 0x1p-53; }
 
 }  // namespace
 
 SweepSpec ParseSweep(const std::string& text, const std::string& source) {
-  YAML::Node root;
-  try {
-    root = YAML::Load(text);
-  } catch (const YAML::Exception& e) {
-    throw Error(source + ": not valid YAML: " + e.what());
-  }
+  const YAML::Node root = study::Parse(text, source);
   if (!root.IsMap()) throw Error(source + ": a sweep file is a map with sections sweep and axes");
   RefuseUnknownKeys(root, {"sweep", "axes"}, source);
   SweepSpec s;
@@ -256,14 +189,7 @@ SweepSpec ParseSweep(const std::string& text, const std::string& source) {
     throw Error(Where(source, "no sweep: section (the base case, the model)"));
   RefuseUnknownKeys(sw, {"case", "aero_model", "sampler", "samples", "seed", "keep", "set"},
                     source + ": sweep");
-  if (sw["case"]) {
-    const std::string c = Text(sw["case"], source + ": sweep.case");
-    fs::path p(c);
-    if (p.is_relative()) p = fs::path(dir.empty() ? "." : dir) / p;
-    if (!fs::is_regular_file(p))
-      throw Error(source + ": sweep.case = " + c + ": " + p.string() + " is not a file");
-    s.base_case = p.lexically_normal().string();
-  }
+  if (sw["case"]) s.base_case = study::CasePath(sw["case"], source + ": sweep.case", dir);
   if (sw["aero_model"]) s.aero_model = Text(sw["aero_model"], source + ": sweep.aero_model");
   if (sw["sampler"])
     s.sampler = Choice(sw["sampler"], source + ": sweep.sampler", SweepSamplerNames());
@@ -272,17 +198,11 @@ SweepSpec ParseSweep(const std::string& text, const std::string& source) {
   if (sw["keep"]) s.keep = Choice(sw["keep"], source + ": sweep.keep", SweepKeepNames());
   std::set<std::string> set_keys;
   if (sw["set"]) {
-    const YAML::Node set = sw["set"];
-    if (!set.IsMap()) throw Error(source + ": sweep.set: a map of case keys and values");
-    for (const auto& kv : set) {
-      const std::string key = kv.first.as<std::string>();
+    std::vector<std::string> keys;
+    s.overrides = study::SetOverrides(sw["set"], source + ": sweep.set", &keys);
+    for (const auto& key : keys) {
       if (key == "run.aero_model")
         throw Error(source + ": sweep.set: run.aero_model is sweep.aero_model");
-      if (!kv.second.IsScalar() && !kv.second.IsSequence())
-        throw Error(source + ": sweep.set." + key + ": must be a value or a list");
-      YAML::Emitter e;
-      e << YAML::Flow << kv.second;
-      s.overrides.push_back(key + "=" + e.c_str());
       set_keys.insert(key);
     }
   }
@@ -299,7 +219,9 @@ SweepSpec ParseSweep(const std::string& text, const std::string& source) {
   const YAML::Node axes = root["axes"];
   if (!axes || !axes.IsSequence() || axes.size() == 0)
     throw Error(source + ": axes: a list of at least one axis (key with values or from/to)");
-  const std::vector<KeyInfo> keys = CaseKeys();
+  CaseOptions defaults;
+  KeySchema keys;
+  BindKeys(keys, &defaults);
   double total = 1.0;
   for (size_t i = 0; i < axes.size(); ++i) {
     SweepAxis a = ParseAxis(axes[i], source + ": axes[" + std::to_string(i) + "]", keys);
@@ -430,57 +352,18 @@ SweepRow RunSweepPoint(const SweepSpec& spec, const SweepPoint& point, const std
   row.index = point.index;
   row.axis_values = point.values;
   row.results.assign(SweepResultColumns().size(), kNaN);
-  auto set = [&](const std::string& column, double v) {
-    const auto& c = SweepResultColumns();
-    row.results[static_cast<size_t>(std::find(c.begin(), c.end(), column) - c.begin())] = v;
-  };
   try {
     const Case c = LoadCase(spec.base_case, PointOverrides(spec, point));
     const RunResult r = RunCase(c, run_dir);
     const RunSummary& s = r.summary;
     row.status = s.ok() ? "ok" : "failed";
     row.failure = s.outcome.failure;
-    if (s.contact_force) {
-      const auto& cf = s.contact_force->stats;
-      set("contact_force_mean", cf.basic.mean);
-      set("contact_force_std", cf.basic.std);
-      set("contact_force_max", cf.basic.max);
-      set("contact_force_min", cf.basic.min);
-      set("contact_force_stat_max", cf.stat_max);
-      set("contact_force_stat_min", cf.stat_min);
-      set("loss_of_contact_percent", cf.loss_percent);
-      if (s.en50367) {
-        const auto& en = *s.en50367;
-        set("en50367_fm_limit_n", en.fm_limit_n);
-        set("en50367_sigma_limit_n", en.sigma_limit_n);
-        set("en50367_margin_n",
-            std::min(en.fm_limit_n - cf.basic.mean, en.sigma_limit_n - cf.basic.std));
-        // A failed run has no verdict.
-        set("en50367_pass", s.ok() ? (en.pass ? 1.0 : 0.0) : kNaN);
-      }
+    const auto statistics = RunStatistics(r);
+    const auto& columns = SweepResultColumns();
+    for (size_t k = 0; k < columns.size(); ++k) {
+      const auto it = statistics.find(columns[k]);
+      if (it != statistics.end()) row.results[k] = it->second;
     }
-    for (const char* name : {"lift_strip_support", "lift_bracket", "lift_panhead"}) {
-      if (const SignalSummary* sig = s.Signal(name)) {
-        set(std::string(name) + "_mean", sig->stats.mean);
-        set(std::string(name) + "_std", sig->stats.std);
-      }
-    }
-    if (const SignalSummary* sig = s.Signal("strip_displacement")) {
-      set("strip_displacement_std", sig->stats.std);
-      set("strip_displacement_max", sig->stats.max);
-    }
-    if (s.inflow_info.tunnel) {
-      const TunnelReport& t = *s.inflow_info.tunnel;
-      double wave = kNaN;
-      for (const auto& p : t.probes)
-        wave = std::isnan(wave) ? p.nose_entry_wave_pa : std::max(wave, p.nose_entry_wave_pa);
-      set("tunnel_nose_entry_wave_pa", wave);
-      set("tunnel_largest_pressure_change_pa", t.largest_pressure_change_pa);
-      set("tunnel_tsi_pass", t.tsi_pass ? 1.0 : 0.0);
-    }
-    if (!r.series.u_rel_mps.empty())
-      set("u_rel_max_mps", *std::max_element(r.series.u_rel_mps.begin(), r.series.u_rel_mps.end()));
-    set("warnings", static_cast<double>(s.warnings.size()));
     row.warning_texts = s.warnings;
   } catch (const Error& e) {
     row.status = "error";

@@ -93,13 +93,18 @@ void CaseFile::AddTree(const YAML::Node& root, const ValueOrigin& origin, const 
       throw Error(origin.source + ": section '" + section + "' must be a map of keys");
     if (const YAML::Node include = body["include"]; include) {
       const std::string folder = schema.IncludeFolder(section);
-      if (folder.empty())
-        throw Error(origin.source + ": section '" + section + "' takes no include");
       if (!include.IsScalar())
         throw Error(origin.source + ": " + section + ".include must be a parameter-set name");
       const std::string name = include.Scalar();
+      const bool is_path =
+          name.find('/') != std::string::npos || fs::path(name).extension() == ".yaml";
+      // Every section takes a file of its keys (a calibration's calibrated.yaml); the named
+      // sets under data/ exist only for some.
+      if (folder.empty() && !is_path)
+        throw Error(origin.source + ": section '" + section +
+                    "' has no named parameter sets; include a file by its path (./set.yaml)");
       std::string text, found_at, directory;
-      if (name.find('/') != std::string::npos || fs::path(name).extension() == ".yaml") {
+      if (is_path) {
         // A path to a user's own parameter set, relative to the including file.
         fs::path path(name);
         if (path.is_relative()) path = fs::path(origin.directory) / path;

@@ -3,6 +3,7 @@
 #include <unistd.h>
 
 #include <cerrno>
+#include <cmath>
 #include <cstring>
 #include <filesystem>
 #include <fstream>
@@ -154,6 +155,9 @@ Table ReadCsv(const std::string& path) {
       if (cells[j].empty() || end == nullptr || *end != '\0')
         throw Error(path + ":" + std::to_string(line_number) + ": column '" + table.names[j] +
                     "' = '" + cells[j] + "': expected a number");
+      if (!std::isfinite(value))
+        throw Error(path + ":" + std::to_string(line_number) + ": column '" + table.names[j] +
+                    "' = '" + cells[j] + "': not a finite number");
       table.columns[j].push_back(value);
     }
   }

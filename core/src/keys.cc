@@ -131,7 +131,7 @@ void KeySchema::Add(
   PANTO_ASSERT(HasSection(info.name.substr(0, info.name.find('.'))),
                "key outside a declared section: ", info.name);
   infos_.push_back(info);
-  entries_.push_back({std::move(info), std::move(assign), std::move(current)});
+  entries_.push_back({std::move(info), std::move(assign), std::move(current), nullptr});
 }
 
 void KeySchema::Real(const std::string& name, double* field, const std::string& unit, Range range,
@@ -236,6 +236,17 @@ void KeySchema::RealList(const std::string& name, std::vector<double>* field,
         *field = std::move(values);
       },
       text);
+  // One element, `name[i]`, of the list as it stands (the file's, then earlier overrides').
+  entries_.back().assign_element =
+      [field, element_range, name](size_t index, const YAML::Node& node, const std::string& where) {
+        const std::string element = name + "[" + std::to_string(index) + "]";
+        if (index >= field->size())
+          throw Error(where + element + ": the list has " + std::to_string(field->size()) +
+                      " element" + (field->size() == 1 ? "" : "s") + " (indices from 0)");
+        const double value = ToReal(node, where, element);
+        CheckRange(value, element_range, where, element);
+        (*field)[index] = value;
+      };
 }
 
 void KeySchema::StringList(const std::string& name, std::vector<std::string>* field,
@@ -304,9 +315,52 @@ std::string KeySchema::Nearest(const std::string& name) const {
   return best_distance <= allowed ? best : "";
 }
 
+bool SplitElementKey(const std::string& name, std::string* base, size_t* index) {
+  const size_t open = name.find('[');
+  if (open == std::string::npos || open == 0 || name.back() != ']') return false;
+  const std::string digits = name.substr(open + 1, name.size() - open - 2);
+  if (digits.empty() || digits.size() > 6 ||
+      digits.find_first_not_of("0123456789") != std::string::npos)
+    return false;
+  *base = name.substr(0, open);
+  *index = static_cast<size_t>(std::stoul(digits));
+  return true;
+}
+
+const KeyInfo* KeySchema::Lookup(const std::string& name, long* element) const {
+  if (element) *element = -1;
+  if (const Entry* e = Find(name)) return &e->info;
+  std::string base;
+  size_t index = 0;
+  if (!SplitElementKey(name, &base, &index)) return nullptr;
+  const Entry* e = Find(base);
+  if (e == nullptr || !e->assign_element) return nullptr;
+  if (element) *element = static_cast<long>(index);
+  return &e->info;
+}
+
+std::string KeySchema::Current(const std::string& name) const {
+  const Entry* e = Find(name);
+  PANTO_ASSERT(e != nullptr, "no such key: ", name);
+  return e->current();
+}
+
 void KeySchema::Assign(const std::string& name, const YAML::Node& value,
                        const ValueOrigin& origin) const {
   const Entry* entry = Find(name);
+  std::string base;
+  size_t index = 0;
+  if (entry == nullptr && SplitElementKey(name, &base, &index)) {
+    const Entry* list = Find(base);
+    if (list != nullptr && list->assign_element) {
+      if (!value.IsDefined() || value.IsNull()) throw Error(Where(origin) + name + " has no value");
+      list->assign_element(index, value, Where(origin));
+      return;
+    }
+    if (list != nullptr)
+      throw Error(Where(origin) + name + ": " + base + " is a " + ToString(list->info.kind) +
+                  " key, not a list of reals (only those take an element index)");
+  }
   if (entry == nullptr) {
     const std::string section = name.substr(0, name.find('.'));
     std::string message = Where(origin) + "unknown key '" + name + "'";

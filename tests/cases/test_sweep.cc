@@ -126,6 +126,32 @@ TEST(SweepFile, GridPointsAreTheProductWithTheLastAxisFastest) {
   EXPECT_EQ(std::stod(speed.substr(14)), points[123].values[0]);
 }
 
+// An axis over one element of a list key: that element varies, the list's others stay the
+// file's; an index past the list's end is refused before any point runs.
+TEST(SweepFile, AnAxisOverOneElementOfAListKey) {
+  const SweepSpec spec = ParseSweep(
+      SmallSweepBody("  - key: pantograph.masses_kg[0]\n    values: [6, 8]\n"), "element.yaml");
+  const std::vector<SweepPoint> points = SweepPoints(spec);
+  ASSERT_EQ(points.size(), 2u);
+  const Case c = LoadCase(spec.base_case, PointOverrides(spec, points[1]));
+  EXPECT_EQ(c.options.pantograph.masses_kg[0], 8.0);
+  EXPECT_EQ(c.options.pantograph.masses_kg[1], 6.0);  // dsa380's
+  EXPECT_NO_THROW(ValidateSweepPoints(spec, points));
+  const SweepSpec past = ParseSweep(
+      SmallSweepBody("  - key: pantograph.masses_kg[3]\n    values: [6]\n"), "past.yaml");
+  try {
+    ValidateSweepPoints(past, SweepPoints(past));
+    ADD_FAILURE() << "an element past the list's end was accepted";
+  } catch (const Error& e) {
+    EXPECT_NE(std::string(e.what()).find("pantograph.masses_kg[3]: the list has 3 elements"),
+              std::string::npos)
+        << e.what();
+  }
+  EXPECT_THROW(
+      ParseSweep(SmallSweepBody("  - key: pantograph.masses_kg\n    values: [6]\n"), "list.yaml"),
+      Error);
+}
+
 TEST(SweepFile, LogSpacingAndTheLatinHypercubeStrata) {
   const std::string path = WriteSweep(
       "lhs", SmallSweepBody("  - key: run.speed_mps\n    from: 70\n    to: 110\n    count: 3\n"

@@ -225,5 +225,27 @@ expect_bad sweep_bad_threads "--threads = -1: must be >= 0" sweep "$src/data/swe
 expect_bad sweep_resume_not_a_sweep "no sweep_state.json (not a sweep directory)" sweep --resume "$work"
 [ ! -e "$work/sw" ] || { echo "FAIL sweep: a refused sweep left $work/sw"; failures=$((failures + 1)); }
 
+# Calibrations: a bad calibration file is refused before any passage, naming the entry; no
+# calibration directory.
+cal_head="cases:\n  - case: $src/data/cases/open_air_360_no_wind.yaml\n"
+cal_measured="    measured: {contact_force_mean: {value: 80, sigma: 1}}\n"
+cal_param="parameters:\n  pantograph.static_uplift_n: {start: 70, min: 50, max: 100}\n"
+printf "${cal_head}${cal_measured}parameters:\n  pantograph.stiffnes: {start: 1, min: 0, max: 2}\n" >"$work/cal_key.yaml"
+expect_bad calibrate_unknown_key "parameters.pantograph.stiffnes: no such case key" calibrate "$work/cal_key.yaml" --out "$work/cal"
+printf "${cal_head}${cal_measured}parameters:\n  pantograph.static_uplift_n: {start: 70, min: 100, max: 50}\n" >"$work/cal_bounds.yaml"
+expect_bad calibrate_bounds_reversed "min = 100 is not below max = 50" calibrate "$work/cal_bounds.yaml" --out "$work/cal"
+printf "${cal_head}${cal_measured}parameters:\n  pantograph.static_uplift_n: {start: 20, min: 50, max: 100}\n" >"$work/cal_start.yaml"
+expect_bad calibrate_start_outside "start = 20: outside [50, 100]" calibrate "$work/cal_start.yaml" --out "$work/cal"
+printf "${cal_head}${cal_param}" >"$work/cal_nomeasure.yaml"
+expect_bad calibrate_no_measurements "cases[0]: no measured statistics" calibrate "$work/cal_nomeasure.yaml" --out "$work/cal"
+printf 'position_m,force_n\n0,70\n1,71\n' >"$work/cal_series_col.csv"
+printf "${cal_head}    measured_series: {file: cal_series_col.csv, sigma: {contact_force_mean: 1}}\n${cal_param}" >"$work/cal_series_col.yaml"
+expect_bad calibrate_series_missing_column "missing column 'contact_force_n'" calibrate "$work/cal_series_col.yaml" --out "$work/cal"
+printf 'position_m,contact_force_n\n0,70\n1,NaN\n2,71\n' >"$work/cal_series_nan.csv"
+printf "${cal_head}    measured_series: {file: cal_series_nan.csv, sigma: {contact_force_mean: 1}}\n${cal_param}" >"$work/cal_series_nan.yaml"
+expect_bad calibrate_series_nan "cal_series_nan.csv:3: column 'contact_force_n' = 'NaN': not a finite number" calibrate "$work/cal_series_nan.yaml" --out "$work/cal"
+expect_bad calibrate_no_file "no_such_calibration.yaml: no such calibration file" calibrate "$work/no_such_calibration.yaml" --out "$work/cal"
+[ ! -e "$work/cal" ] || { echo "FAIL calibrate: a refused calibration left $work/cal"; failures=$((failures + 1)); }
+
 echo "$passes passed, $failures failed"
 [ "$failures" -eq 0 ]

@@ -1,6 +1,6 @@
 #!/usr/bin/env bash
 # The layers' dependencies point one way (docs/design_notes.md, "Layers"):
-#   apps -> {calibration, cases} -> {rom, fullorder} -> core
+#   apps -> calibration -> cases -> {rom, fullorder} -> core
 # Fails, naming the file and the line, when a source includes a header of a layer above it or
 # of a peer: core includes nothing of panto's but core; fullorder nothing of cases, rom or
 # calibration; rom nothing of fullorder, cases or calibration; cases nothing of calibration.

@@ -99,6 +99,25 @@ TEST(KeySchema, UnknownKeySuggestsTheNearest) {
             "case.yaml: unknown key 'run.zzzzzzzzzzzz' (see `panto keys` for the valid keys)");
 }
 
+TEST(KeySchema, AssignsOneElementOfAListKeepingTheOthers) {
+  Fixture f;
+  f.schema.Assign("run.masses_kg[1]", YAML::Load("5.5"), ValueOrigin{"--set", ""});
+  EXPECT_EQ(f.masses, (std::vector<double>{1.0, 5.5}));
+  long element = -1;
+  const KeyInfo* info = f.schema.Lookup("run.masses_kg[1]", &element);
+  ASSERT_NE(info, nullptr);
+  EXPECT_EQ(info->name, "run.masses_kg");
+  EXPECT_EQ(element, 1);
+  EXPECT_EQ(f.schema.Lookup("run.speed_mps[0]"), nullptr);
+  EXPECT_EQ(f.schema.Current("run.masses_kg"), "[1, 5.5]");
+  EXPECT_EQ(f.ErrorOf("run.masses_kg[2]", "1"),
+            "case.yaml: run.masses_kg[2]: the list has 2 elements (indices from 0)");
+  EXPECT_EQ(f.ErrorOf("run.masses_kg[0]", "-1"), "case.yaml: run.masses_kg[0] = -1: must be > 0");
+  EXPECT_EQ(f.ErrorOf("run.speed_mps[0]", "1"),
+            "case.yaml: run.speed_mps[0]: run.speed_mps is a real key, not a list of reals (only "
+            "those take an element index)");
+}
+
 TEST(KeySchema, EditDistance) {
   EXPECT_EQ(EditDistance("kitten", "sitting"), 3);
   EXPECT_EQ(EditDistance("", "abc"), 3);

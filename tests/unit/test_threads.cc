@@ -1,10 +1,12 @@
 // Threads and the OpenMP wait policy chosen for the user (panto/core/threads.h).
 #include <gtest/gtest.h>
 
+#include <atomic>
 #include <cstdlib>
 #include <string>
 #include <tuple>
 
+#include "panto/core/error.h"
 #include "panto/core/threads.h"
 
 namespace panto {
@@ -110,6 +112,26 @@ TEST(Threads, TheUsersWaitPolicyIsKeptAndPantosIsABriefSpin) {
         ours("PANTO_SET_WAIT_POLICY", "1");
     EXPECT_FALSE(ChooseWaitPolicy().chosen_by_user);
   }
+}
+
+}  // namespace
+}  // namespace panto
+
+namespace panto {
+namespace {
+
+TEST(ParallelFor, RunsEachIndexOnceAndRethrowsTheFirstError) {
+  for (int threads : {1, 2, 3}) {
+    std::vector<std::atomic<int>> count(50);
+    ParallelFor(count.size(), threads, [&](size_t i) { ++count[i]; });
+    for (const auto& c : count) EXPECT_EQ(c.load(), 1) << threads << " threads";
+    EXPECT_THROW(ParallelFor(10, threads,
+                             [](size_t i) {
+                               if (i == 3) throw Error("index 3 failed");
+                             }),
+                 Error);
+  }
+  ParallelFor(0, 2, [](size_t) { ADD_FAILURE() << "no index to run"; });
 }
 
 }  // namespace

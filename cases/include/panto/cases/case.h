@@ -61,6 +61,9 @@ struct CaseOptions {
   CarbodyOptions carbody;
   // One options object per registered aerodynamic model (aero.*, coupling.flow_case, ...).
   LoadModelOptionsSet aero_models;
+  // aero.lift_scale: a factor on every body's lift from an instantaneous load model (the
+  // quasi-steady coefficients or the surrogate as a whole, e.g. for a calibration).
+  double aero_lift_scale = 1.0;
   CouplingCaseOptions coupling;
   ExcitationOptions excitation;  // `panto excite` only
   OutputOptions output;

@@ -7,10 +7,13 @@
 // summary.json holds one whole run.
 #pragma once
 
+#include <map>
+#include <memory>
 #include <string>
 #include <vector>
 
 #include "panto/cases/case.h"
+#include "panto/cases/models.h"
 #include "panto/cases/summary.h"
 #include "panto/core/snapshots.h"
 #include "panto/coupling/passage.h"
@@ -22,14 +25,36 @@ struct RunResult {
   PassageSeries series;
 };
 
-// Builds the models of `c`, integrates the passage and, if `out_dir` is not empty, writes the
-// run directory. Throws panto::Error for bad input found while building the models (a missing
+// What a passage takes from the run, car-body, tunnel, train and air sections alone: the roof
+// motion and the air at the pantograph. Built once, one serves every run of cases that differ
+// only in other sections (a calibration's pantograph, catenary or aerodynamic coefficients),
+// read-only, from any number of threads.
+struct PassageInputs {
+  RoofSource roof;
+  InflowSource inflow;
+  // The roof's or the inflow's numerical failure ("" when both were built).
+  std::string failure() const;
+};
+std::shared_ptr<const PassageInputs> BuildPassageInputs(const Case& c);
+// Whether a case key can change PassageInputs (its section is one of those above).
+bool PassageInputsDependOn(const std::string& key);
+
+// Builds the models of `c` (on `inputs` when given: built for a case that differs from `c` in
+// no key PassageInputsDependOn), integrates the passage and, if `out_dir` is not empty, writes
+// the run directory. Throws panto::Error for bad input found while building the models (a missing
 // or short CSV file, a flow case without a panhead mesh); a numerical failure is returned in
 // result.summary.outcome (and summary.json says "status": "failed"). With a windowed model
 // (aero_model cfd) the run also writes snapshots.h5 and checkpoints, and `resume` continues
 // from out_dir/checkpoint.h5.
 RunResult RunCase(const Case& c, const std::string& out_dir, bool progress = false,
-                  bool resume = false);
+                  bool resume = false, std::shared_ptr<const PassageInputs> inputs = nullptr);
+
+// The run's statistics by name, as sweep.csv's columns and calibration files name them:
+// contact_force_{mean,std,max,min,stat_max,stat_min}, loss_of_contact_percent, en50367_*
+// (the verdict NaN for a failed run), lift_{strip_support,bracket,panhead}_{mean,std},
+// strip_displacement_{mean,std,max,min}, tunnel_* (tunnel runs), u_rel_max_mps, warnings.
+// A statistic the run has not (no samples, no tunnel) is absent.
+std::map<std::string, double> RunStatistics(const RunResult& result);
 
 // The statistics of every signal, the EN 50367 check and the integrator's counters of a
 // passage of `c`.

@@ -69,7 +69,7 @@ struct Table {
 
 // Writes a table as CSV (header line, then rows with "%.10g") atomically.
 void WriteCsvAtomic(const std::string& path, const Table& table);
-// Reads a CSV with a header line; '#' lines are comments. Every cell must be a number;
+// Reads a CSV with a header line; '#' lines are comments. Every cell must be a finite number;
 // a bad cell or a short row is an error naming the file, line and column.
 Table ReadCsv(const std::string& path);
 

@@ -105,6 +105,13 @@ class KeySchema {
   void Assign(const std::string& name, const YAML::Node& value, const ValueOrigin& origin) const;
 
   bool HasKey(const std::string& name) const;
+  // The key `name` refers to: a declared key, or one element of a list of reals written
+  // "pantograph.masses_kg[0]" (then `element` receives the index, else -1). Null if neither.
+  // Assign takes element names too: the element is set in the list as it stands, so an
+  // override of one element keeps the file's others.
+  const KeyInfo* Lookup(const std::string& name, long* element = nullptr) const;
+  // The current value of a declared key as written in a file ("7.12", "[7.12, 6, 5.8]").
+  std::string Current(const std::string& name) const;
   bool HasSection(const std::string& name) const;
   // The include folder of a section ("" if it takes no includes).
   std::string IncludeFolder(const std::string& section) const;
@@ -122,6 +129,8 @@ class KeySchema {
     KeyInfo info;
     std::function<void(const YAML::Node&, const std::string& where, const ValueOrigin&)> assign;
     std::function<std::string()> current;
+    // Lists of reals: assigns element `index` (throws naming the element when out of range).
+    std::function<void(size_t index, const YAML::Node&, const std::string& where)> assign_element;
   };
   struct SectionInfo {
     std::string name, doc, include_folder;
@@ -135,6 +144,9 @@ class KeySchema {
   std::vector<Entry> entries_;
   std::vector<KeyInfo> infos_;
 };
+
+// Splits "key[i]" into "key" and i; false for a name without a well-formed index.
+bool SplitElementKey(const std::string& name, std::string* base, size_t* index);
 
 // Formats a real for files and messages: shortest round-trip-safe form ("%.10g").
 std::string FormatReal(double value);

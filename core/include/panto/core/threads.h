@@ -11,6 +11,8 @@
 // free cores, a passive wait if other processes already hold them.
 #pragma once
 
+#include <cstddef>
+#include <functional>
 #include <string>
 
 namespace panto {
@@ -38,6 +40,11 @@ ThreadChoice DefaultThreads();
 
 // The threads for `requested` (> 0: that many; 0: DefaultThreads()).
 int ResolveThreads(int requested);
+
+// Runs body(0) ... body(n - 1) on `threads` threads (at most n; 1: in this thread), each index
+// once, in no set order. The first exception a body throws is rethrown here once every thread
+// has stopped taking work.
+void ParallelFor(size_t n, int threads, const std::function<void(size_t)>& body);
 
 // The environment OpenMP reads once, when its runtime starts: how long a waiting thread spins.
 // The variable and value in effect: the user's (OMP_WAIT_POLICY, GOMP_SPINCOUNT or, for LLVM's
