@@ -109,9 +109,14 @@ void PrintRun(const panto::RunSummary& r) {
     const auto& en = *r.en50367;
     std::printf("  contact force: mean+3s %.2f N, mean-3s %.2f N, loss of contact %.3f %%\n",
                 cf.stat_max, cf.stat_min, cf.loss_percent);
-    std::printf("  EN 50367 at %.0f km/h: mean %.2f <= %.3f N %s, std %.2f <= %.3f N %s: %s\n",
-                en.speed_kmh, cf.basic.mean, en.fm_limit_n, en.mean_ok ? "yes" : "NO", cf.basic.std,
-                en.sigma_limit_n, en.sigma_ok ? "yes" : "NO", en.pass ? "pass" : "FAIL");
+    // A failed run's statistics cover part of the line: no verdict is drawn from them.
+    if (r.ok())
+      std::printf("  EN 50367 at %.0f km/h: mean %.2f <= %.3f N %s, std %.2f <= %.3f N %s: %s\n",
+                  en.speed_kmh, cf.basic.mean, en.fm_limit_n, en.mean_ok ? "yes" : "NO",
+                  cf.basic.std, en.sigma_limit_n, en.sigma_ok ? "yes" : "NO",
+                  en.pass ? "pass" : "FAIL");
+    else
+      std::printf("  EN 50367: no verdict (the run failed)\n");
   }
   PrintWarnings(r.warnings);
 }
@@ -752,6 +757,13 @@ int main(int argc, char** argv) {
       "keys", "List every key of case files and flow case files with unit, default and range");
   keys->add_flag("--markdown", markdown, "Print the reference page (docs/case_reference.md)");
 
+  // Bare `panto`: what it can do, not an error.
+  if (argc == 1) {
+    std::fputs(app.help().c_str(), stdout);
+    std::printf(
+        "\nEach command's options: panto COMMAND --help. Cases: data/cases/ (README.md).\n");
+    return 0;
+  }
   try {
     app.parse(argc, argv);
   } catch (const CLI::CallForHelp& e) {

@@ -349,10 +349,12 @@ CalibrationResult Calibrate(const CalibrationSpec& spec, const CalibrationOption
   const auto t0 = std::chrono::steady_clock::now();
   PANTO_CHECK(!spec.parameters.empty() && spec.residuals() > 0, spec.source,
               ": nothing to fit (no parameters or no measured statistics)");
-  if (!options.out_dir.empty()) PrepareCalibrationDirectory(options.out_dir);
   CalibrationResult r;
   r.threads = std::max(1, ResolveThreads(options.threads));
+  // The objective builds the roof motion and the inflow (reading any files they need) before
+  // the directory is touched: bad input leaves nothing behind.
   CalibrationObjective objective(spec, r.threads);
+  if (!options.out_dir.empty()) PrepareCalibrationDirectory(options.out_dir);
   r.reused_inputs = objective.reuses_inputs();
   const Scaling scaling(spec);
   Evaluator evaluator(&objective, scaling, &r.history);

@@ -1,5 +1,7 @@
 #include "panto/cases/case.h"
 
+#include <cstdio>
+
 #include "panto/cases/load_models.h"
 #include "panto/core/error.h"
 #include "panto/flow/flow_case.h"
@@ -120,6 +122,26 @@ bool CaseOptions::IsValid(std::string* error) const {
   }
   if (run.inflow == InflowKind::kTunnel && !CheckTrainTunnel(tunnel, train, run.distance_m, error))
     return false;
+  // The name becomes the default run directory out/<name>: it must not leave out/.
+  if (run.name.find_first_of("/\\") != std::string::npos || run.name == "." || run.name == ".." ||
+      run.name.find('\0') != std::string::npos) {
+    *error = "run.name = " + run.name + ": a name, not a path (no '/', not '.' or '..')";
+    return false;
+  }
+  // What the run will store, checked before anything is allocated: every output signal, one
+  // double a sample (the passage's series hold about 20 signals).
+  constexpr double kMaxSamples = 2e7;  // 1000 km at 0.5 ms and 100 m/s; about 3 GB of series
+  const double samples = run.duration_s() / run.output_dt_s + 1;
+  if (!(samples <= kMaxSamples)) {
+    char line[320];
+    std::snprintf(line, sizeof line,
+                  "run.output_dt_s = %g over %g s (run.distance_m = %g at run.speed_mps = %g) "
+                  "would store %.3g samples (%.3g GB); at most %.0e",
+                  run.output_dt_s, run.duration_s(), run.distance_m, run.speed_mps, samples,
+                  samples / 1e9 * 20 * 8, kMaxSamples);
+    *error = line;
+    return false;
+  }
   if (run.output_dt_s > run.duration_s() / 4) {
     *error = "run.output_dt_s = " + FormatReal(run.output_dt_s) +
              ": must be at most a quarter of the run's duration (" + FormatReal(run.duration_s()) +

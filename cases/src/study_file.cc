@@ -7,16 +7,21 @@
 #include <cstdlib>
 #include <filesystem>
 
+#include "panto/core/case_file.h"
+
 namespace fs = std::filesystem;
 
 namespace panto::study {
 
 YAML::Node Parse(const std::string& text, const std::string& source) {
+  YAML::Node root;
   try {
-    return YAML::Load(text);
+    root = YAML::Load(text);
   } catch (const YAML::Exception& e) {
     throw Error(source + ": not valid YAML: " + e.what());
   }
+  RefuseDuplicateKeys(root, source);
+  return root;
 }
 
 std::string DidYouMean(const std::string& name, const std::vector<std::string>& choices) {

@@ -188,8 +188,14 @@ nlohmann::json ToJson(const RunSummary& s) {
   j["statistics_from_m"] = s.statistics_from_m;
   j["statistics_samples"] = s.statistics_samples;
   if (!s.signals.empty()) j["signals"] = SignalsJson(s);
-  if (s.en50367 && s.contact_force)
+  if (s.en50367 && s.contact_force) {
     j["en50367"] = En50367Json(*s.en50367, s.contact_force->stats.basic);
+    // A failed run's statistics cover part of the line: never a pass.
+    if (!s.ok()) {
+      j["en50367"]["pass"] = false;
+      j["en50367"]["reason"] = "no verdict: the run failed (" + s.outcome.failure + ")";
+    }
+  }
   j["coupling"] = s.windowed ? WindowedJson(*s.windowed) : MonolithicJson(s.passage);
   j["wall_time_s"] = s.wall_time_s;
   j["carbody_info"] = RoofInfoJson(s.carbody_info);

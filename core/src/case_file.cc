@@ -3,6 +3,7 @@
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
+#include <map>
 #include <sstream>
 
 #include "embedded_data.h"
@@ -23,14 +24,39 @@ std::string ReadTextFile(const std::string& path) {
   return text.str();
 }
 
+void RefuseDuplicateKeys(const YAML::Node& node, const std::string& source) {
+  if (node.IsSequence()) {
+    for (const auto& item : node) RefuseDuplicateKeys(item, source);
+    return;
+  }
+  if (!node.IsMap()) return;
+  // yaml-cpp keeps every pair of a map, so a key written twice would be read twice and the
+  // last would win without a word. Marks are zero-based.
+  std::map<std::string, int> first_line;
+  for (const auto& kv : node) {
+    if (kv.first.IsScalar()) {
+      const std::string key = kv.first.Scalar();
+      const int line = kv.first.Mark().line + 1;
+      const auto [it, inserted] = first_line.emplace(key, line);
+      if (!inserted)
+        throw Error(source + ":" + std::to_string(line) + ": '" + key +
+                    "' is given twice (first at line " + std::to_string(it->second) + ")");
+    }
+    RefuseDuplicateKeys(kv.second, source);
+  }
+}
+
 YAML::Node ParseYaml(const std::string& text, const std::string& source) {
+  YAML::Node root;
   try {
-    return YAML::Load(text);
+    root = YAML::Load(text);
   } catch (const YAML::Exception& e) {
     // yaml-cpp's marks are zero-based.
     throw Error(source + ":" + std::to_string(e.mark.line + 1) + ":" +
                 std::to_string(e.mark.column + 1) + ": YAML syntax error: " + e.msg);
   }
+  RefuseDuplicateKeys(root, source);
+  return root;
 }
 
 std::string ReadDataFile(const std::string& relative_path, std::string* found_at) {

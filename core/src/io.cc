@@ -26,8 +26,11 @@ void CommitRename(const std::string& temp_path, const std::string& path) {
   std::error_code ec;
   fs::rename(temp_path, path, ec);
   if (ec) {
-    fs::remove(temp_path, ec);
-    throw Error(path + ": cannot move finished file into place: " + ec.message());
+    const std::string why = ec.message();  // before the clean-up reuses the code
+    std::error_code ignored;
+    fs::remove(temp_path, ignored);
+    throw Error(path + ": cannot move finished file into place: " + why +
+                (fs::is_directory(path, ignored) ? " (a directory of that name is there)" : ""));
   }
 }
 

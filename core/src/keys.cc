@@ -102,11 +102,16 @@ std::string Where(const ValueOrigin& origin) { return origin.source + ": "; }
 double ToReal(const YAML::Node& node, const std::string& where, const std::string& name) {
   if (!node.IsScalar())
     throw Error(where + name + " = " + detail::ScalarText(node) + ": expected a number");
+  double value = 0;
   try {
-    return node.as<double>();
+    value = node.as<double>();
   } catch (const YAML::Exception&) {
     throw Error(where + name + " = '" + node.Scalar() + "': expected a number");
   }
+  // NaN passes no range check and inf passes a one-sided one: neither is a value of anything.
+  if (!std::isfinite(value))
+    throw Error(where + name + " = " + node.Scalar() + ": must be a finite number");
+  return value;
 }
 
 void CheckRange(double value, const Range& range, const std::string& where,

@@ -247,5 +247,45 @@ expect_bad calibrate_series_nan "cal_series_nan.csv:3: column 'contact_force_n' 
 expect_bad calibrate_no_file "no_such_calibration.yaml: no such calibration file" calibrate "$work/no_such_calibration.yaml" --out "$work/cal"
 [ ! -e "$work/cal" ] || { echo "FAIL calibrate: a refused calibration left $work/cal"; failures=$((failures + 1)); }
 
+# Values that are not values, and values whose size would exhaust memory: refused before
+# anything is allocated, naming the key.
+expect_bad speed_infinite "run.speed_mps = .inf: must be a finite number" run --set run.speed_mps=.inf
+expect_bad speed_nan "run.distance_m = .nan: must be a finite number" run --set run.distance_m=.nan
+expect_bad output_dt_tiny "run.output_dt_s = 1e-12 over 8 s" run --set run.output_dt_s=1e-12
+expect_bad distance_huge "would store" run --set run.distance_m=1e308
+expect_bad speed_tiny "would store" run --set run.speed_mps=1e-300
+expect_bad name_leaves_out "run.name = ../x: a name, not a path" run --set run.name=../x
+cat >"$work/duplicate.yaml" <<'YAML'
+run:
+  speed_mps: 100
+  distance_m: 200
+  speed_mps: 80
+YAML
+expect_bad duplicate_key "duplicate.yaml:4: 'speed_mps' is given twice (first at line 2)" validate "$work/duplicate.yaml"
+printf 'run: {distance_m: 200}\ncatenary: {include: paper_eq2}\ncatenary: {stiffness_max_n_per_m: 8000}\n' >"$work/duplicate_section.yaml"
+expect_bad duplicate_section "duplicate_section.yaml:3: 'catenary' is given twice (first at line 2)" validate "$work/duplicate_section.yaml"
+
+# A numerical failure: exit 1, one line on stderr naming it, no verdict printed, and
+# summary.json's EN 50367 not a pass.
+"$panto" run "$src/data/cases/open_air_360_no_wind.yaml" --set run.distance_m=50 \
+  --set run.rel_tol=1e-17 --set run.abs_tol=1e-30 --out "$work/failed" >"$work/stdout" 2>"$work/stderr"
+rc=$?
+problems=""
+[ "$rc" -eq 1 ] || problems+=" exit=$rc (want 1)"
+[ "$(wc -l <"$work/stderr")" -eq 1 ] && grep -q "run failed" "$work/stderr" || problems+=" stderr: $(cat "$work/stderr")"
+grep -q "pass" "$work/stdout" && problems+=" a verdict printed: $(grep pass "$work/stdout")"
+python3 -c "import json,sys; d=json.load(open('$work/failed/summary.json')); sys.exit(0 if d['status']=='failed' and d.get('en50367',{}).get('pass',False) is False else 1)" \
+  || problems+=" summary.json: a failed run with en50367.pass true"
+if [ -n "$problems" ]; then echo "FAIL numerical_failure:$problems"; failures=$((failures + 1)); else echo "ok   numerical_failure: $(cat "$work/stderr")"; passes=$((passes + 1)); fi
+
+# Bare panto: the commands, exit 0.
+"$panto" >"$work/stdout" 2>"$work/stderr"
+rc=$?
+if [ "$rc" -eq 0 ] && grep -q "calibrate" "$work/stdout" && [ ! -s "$work/stderr" ]; then
+  echo "ok   bare_panto: the commands listed"; passes=$((passes + 1))
+else
+  echo "FAIL bare_panto: exit $rc, stderr $(cat "$work/stderr")"; failures=$((failures + 1))
+fi
+
 echo "$passes passed, $failures failed"
 [ "$failures" -eq 0 ]

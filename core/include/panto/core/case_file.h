@@ -83,8 +83,11 @@ template <class C>
 C LoadCaseOf(const std::string& path, const std::vector<std::string>& overrides,
              const std::string& embedded_text = "", const std::string& embedded_source = "");
 
-// Parses YAML text; a syntax error becomes panto::Error "SOURCE:LINE:COL: ...".
+// Parses YAML text; a syntax error becomes panto::Error "SOURCE:LINE:COL: ...", and a key
+// written twice in one map "SOURCE:LINE: 'key' is given twice (first at line L)".
 YAML::Node ParseYaml(const std::string& text, const std::string& source);
+// The duplicate-key check alone, on a parsed tree.
+void RefuseDuplicateKeys(const YAML::Node& node, const std::string& source);
 
 // The text of a file under data/ ("pantographs/dsa380.yaml"): from $PANTO_DATA_DIR when set,
 // else from the copy of data/ built into the program. `found_at` receives the location.
