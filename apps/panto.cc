@@ -500,6 +500,7 @@ int Validate(const std::string& case_path, const std::vector<std::string>& overr
     return 0;
   }
   const panto::Case c = panto::LoadCase(case_path, overrides);
+  panto::ValidateRunInputs(c);  // the files the case names, as `run` reads them
   if (!quiet) {
     std::printf("effective parameters:\n%s", c.effective.c_str());
     if (c.options.windowed()) PrintThreads(0);

@@ -37,10 +37,13 @@ void BindRunKeys(KeySchema& schema, RunOptions* o) {
                 "1D train-tunnel flow of the tunnel and train sections)");
   schema.Choice("run.integrator", &o->integrator.method, CvodeMethodNames(),
                 "CVODE method: adams (non-stiff) or bdf (stiff, dense Newton)");
-  schema.Real("run.rel_tol", &o->integrator.rel_tol, "", Range{0.0, 1.0, true, true},
+  // Looser than these and the statistics are the tolerance's, not the model's (abs_tol = 1e300
+  // would give a 17-step "success").
+  schema.Real("run.rel_tol", &o->integrator.rel_tol, "", Range{0.0, 1e-2, true, false},
               "CVODE relative tolerance");
-  schema.Real("run.abs_tol", &o->integrator.abs_tol, "m, m/s", Range::Positive(),
-              "CVODE absolute tolerance on positions and velocities");
+  schema.Real("run.abs_tol", &o->integrator.abs_tol, "m, m/s", Range{0.0, 1e-3, true, false},
+              "CVODE absolute tolerance on positions and velocities (the strip moves by "
+              "millimetres)");
   schema.Real("run.max_step_s", &o->integrator.max_step_s, "s", Range::NonNegative(),
               "largest CVODE step (0: no limit)");
 }
@@ -141,6 +144,33 @@ bool CaseOptions::IsValid(std::string* error) const {
                   samples / 1e9 * 20 * 8, kMaxSamples);
     *error = line;
     return false;
+  }
+  if (carbody.model == BaseModelKind::kVehicle) {
+    // The vehicle's roof series over the lead-in and the run, and the track's grid (a power of
+    // two of points covering twice that stretch): both sized before they are allocated.
+    const double stretch_m = run.distance_m + carbody.lead_in_m;
+    const double roof_samples = stretch_m / run.speed_mps / carbody.sample_dt_s + 1;
+    if (!(roof_samples <= kMaxSamples)) {
+      char line[320];
+      std::snprintf(line, sizeof line,
+                    "carbody.sample_dt_s = %g over %g m of lead-in and run at %g m/s would store "
+                    "%.3g roof samples; at most %.0e",
+                    carbody.sample_dt_s, stretch_m, run.speed_mps, roof_samples, kMaxSamples);
+      *error = line;
+      return false;
+    }
+    constexpr double kMaxTrackPoints = 33554432;  // 2^25 points: 0.5 GB of spectrum
+    const double track_points = 2.0 * stretch_m / carbody.track.grid_dx_m;
+    if (!(track_points <= kMaxTrackPoints)) {
+      char line[320];
+      std::snprintf(line, sizeof line,
+                    "carbody.track.grid_dx_m = %g over twice %g m of lead-in and run would make "
+                    "a track grid of %.3g points; at most 2^25 (grid_dx_m >= %.3g m)",
+                    carbody.track.grid_dx_m, stretch_m, track_points,
+                    2.0 * stretch_m / kMaxTrackPoints);
+      *error = line;
+      return false;
+    }
   }
   if (run.output_dt_s > run.duration_s() / 4) {
     *error = "run.output_dt_s = " + FormatReal(run.output_dt_s) +

@@ -17,6 +17,7 @@
 #include "panto/core/statistics.h"
 #include "panto/coupling/windowed_passage.h"
 #include "panto/multibody/articulated_pantograph.h"
+#include "panto/vehicle/track_irregularity.h"
 
 namespace fs = std::filesystem;
 
@@ -309,6 +310,24 @@ RunSummary SummarizePassage(const Case& c, const PassageSeries& series,
   r.passage = passage;
   r.wall_time_s = passage.wall_time_s;
   return r;
+}
+
+void ValidateRunInputs(const Case& c) {
+  const CaseOptions& o = c.options;
+  MakePantograph(o.pantograph);
+  Catenary catenary(o.catenary);
+  if (o.carbody.model == BaseModelKind::kFile)
+    ReadBaseExcitation(o.carbody.file, o.run.speed_mps, 0.0, o.run.duration_s(),
+                       o.run.start_position_m, o.run.start_position_m + o.run.distance_m);
+  if (o.carbody.model == BaseModelKind::kVehicle) TrackSpectrum spectrum(o.carbody.track);
+  if (!o.windowed()) {
+    // The air at t = 0 as the open air gives it: the load model's start needs only its size.
+    InflowState air;
+    air.rho_kgm3 = o.air.Density();
+    air.p_pa = o.air.pressure_pa;
+    air.u_rel_mps = o.run.speed_mps;
+    MakeAeroModels(c, air);
+  }
 }
 
 std::map<std::string, double> RunStatistics(const RunResult& r) {

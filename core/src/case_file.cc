@@ -17,6 +17,15 @@ std::string ReadTextFile(const std::string& path) {
   std::error_code ec;
   if (!fs::exists(path, ec)) throw Error(path + ": no such file");
   if (fs::is_directory(path, ec)) throw Error(path + ": is a directory, expected a file");
+  // A device or a pipe (/dev/zero) would be read without end.
+  if (!fs::is_regular_file(path, ec))
+    throw Error(path + ": not a regular file (a device, pipe or socket)");
+  const auto size = fs::file_size(path, ec);
+  if (!ec && size > kMaxTextFileBytes)
+    throw Error(path + ": " + std::to_string(size) +
+                " bytes; a case, parameter-set or study "
+                "file is at most " +
+                std::to_string(kMaxTextFileBytes) + " bytes");
   std::ifstream in(path, std::ios::binary);
   if (!in) throw Error(path + ": cannot read file");
   std::ostringstream text;

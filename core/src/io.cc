@@ -129,11 +129,16 @@ std::vector<std::string> SplitCsvLine(const std::string& line) {
 }  // namespace
 
 Table ReadCsv(const std::string& path) {
+  std::error_code ec;
+  if (fs::exists(path, ec) && !fs::is_regular_file(path, ec))
+    throw Error(path + ": not a regular file (a directory, device or pipe)");
+  // A CSV input is a roof motion, a load history or a measured record: a few million rows.
+  constexpr std::uintmax_t kMaxCsvBytes = 2ull << 30;
+  if (const auto size = fs::file_size(path, ec); !ec && size > kMaxCsvBytes)
+    throw Error(path + ": " + std::to_string(size) + " bytes; an input CSV is at most " +
+                std::to_string(kMaxCsvBytes) + " bytes");
   std::ifstream in(path);
-  if (!in) {
-    std::error_code ec;
-    throw Error(path + (fs::exists(path, ec) ? ": cannot read file" : ": no such file"));
-  }
+  if (!in) throw Error(path + (fs::exists(path, ec) ? ": cannot read file" : ": no such file"));
   Table table;
   std::string line;
   int line_number = 0;

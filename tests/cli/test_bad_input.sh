@@ -264,6 +264,22 @@ YAML
 expect_bad duplicate_key "duplicate.yaml:4: 'speed_mps' is given twice (first at line 2)" validate "$work/duplicate.yaml"
 printf 'run: {distance_m: 200}\ncatenary: {include: paper_eq2}\ncatenary: {stiffness_max_n_per_m: 8000}\n' >"$work/duplicate_section.yaml"
 expect_bad duplicate_section "duplicate_section.yaml:3: 'catenary' is given twice (first at line 2)" validate "$work/duplicate_section.yaml"
+expect_bad tunnel_cells "tunnel.cell_m = 1e-07 would make 4800000000 cells" validate "$src/data/cases/paper_tunnel_360.yaml" --set tunnel.cell_m=1e-7
+expect_bad tunnel_cells_overflow "tunnel.cell_m = 1e-09 would make 4.8e+11 cells" validate "$src/data/cases/paper_tunnel_360.yaml" --set tunnel.cell_m=1e-9
+expect_bad roof_samples "carbody.sample_dt_s = 1e-12 over 1000 m" track "$src/data/cases/open_air_360_vibration.yaml" --set carbody.sample_dt_s=1e-12
+expect_bad track_grid "carbody.track.grid_dx_m = 1e-09 over twice 1000 m" validate "$src/data/cases/open_air_360_vibration.yaml" --set carbody.track.grid_dx_m=1e-9
+expect_bad abs_tol_huge "run.abs_tol = 1e+300: must be in (0, 0.001]" run --set run.abs_tol=1e300
+expect_bad validate_device "/dev/zero: not a regular file" validate /dev/zero
+printf 'pantograph: {include: /dev/zero}\n' >"$work/include_device.yaml"
+expect_bad include_device "/dev/zero: not a regular file" validate "$work/include_device.yaml"
+
+# `validate` reads what `run` reads: the roof motion, the prescribed loads.
+expect_bad validate_roof_missing "no_roof.csv: no such file" validate "$src/data/cases/open_air_360_no_wind.yaml" --set carbody.model=file --set carbody.file="$work/no_roof.csv"
+printf 'time_s,displacement_m\n0,0\n1,0\n' >"$work/roof_short.csv"
+expect_bad validate_roof_short "roof_short.csv: column time_s covers [0, 1] but the run needs [0, 8]" validate "$src/data/cases/open_air_360_no_wind.yaml" --set carbody.model=file --set carbody.file="$work/roof_short.csv"
+expect_bad validate_prescribed_no_file "aero.prescribed_file: required when run.aero_model = prescribed" validate "$src/data/cases/open_air_360_no_wind.yaml" --set run.aero_model=prescribed
+printf 'time_s,lift_strip_support_n\n0,0\n10,0\n' >"$work/loads_nocol.csv"
+expect_bad validate_prescribed_column "missing column 'lift_bracket_n'" validate "$src/data/cases/open_air_360_no_wind.yaml" --set run.aero_model=prescribed --set aero.prescribed_file="$work/loads_nocol.csv"
 
 # A numerical failure: exit 1, one line on stderr naming it, no verdict printed, and
 # summary.json's EN 50367 not a pass.

@@ -14,6 +14,14 @@
 namespace panto {
 
 bool TunnelOptions::IsValid(std::string* error) const {
+  // Checked before the grid is allocated (and before length / cell overflows an int).
+  constexpr double kMaxCells = 1e6;
+  if (!(length_m / cell_m <= kMaxCells)) {
+    *error = "tunnel.cell_m = " + FormatReal(cell_m) + " would make " +
+             FormatReal(length_m / cell_m) + " cells of the " + FormatReal(length_m) +
+             " m tunnel; at most 1e6 (tunnel.cell_m >= " + FormatReal(length_m / kMaxCells) + " m)";
+    return false;
+  }
   if (cell_m > length_m / 20.0) {
     *error = "tunnel.cell_m = " + FormatReal(cell_m) +
              ": must be at most tunnel.length_m / 20 = " + FormatReal(length_m / 20.0);

@@ -49,6 +49,13 @@ bool PassageInputsDependOn(const std::string& key);
 RunResult RunCase(const Case& c, const std::string& out_dir, bool progress = false,
                   bool resume = false, std::shared_ptr<const PassageInputs> inputs = nullptr);
 
+// What `panto run` checks before integrating, without integrating: the pantograph and the
+// catenary built, every file the case names read and parsed with its columns (roof motion,
+// prescribed loads, the track's spectrum table, the surrogate), the instantaneous load model
+// built. Throws panto::Error as `run` would. (The vehicle's, the tunnel flow's and a windowed
+// model's own runs are left to `run`: they are simulations, not checks.)
+void ValidateRunInputs(const Case& c);
+
 // The run's statistics by name, as sweep.csv's columns and calibration files name them:
 // contact_force_{mean,std,max,min,stat_max,stat_min}, loss_of_contact_percent, en50367_*
 // (the verdict NaN for a failed run), lift_{strip_support,bracket,panhead}_{mean,std},

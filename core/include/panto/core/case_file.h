@@ -7,6 +7,7 @@
 // keys written beside `include` override it. `--set key=value` overrides come last.
 #pragma once
 
+#include <cstdint>
 #include <string>
 #include <vector>
 
@@ -96,7 +97,9 @@ std::string ReadDataFile(const std::string& relative_path, std::string* found_at
 // The names of the files built in under data/ (relative paths).
 std::vector<std::string> BuiltInDataFiles();
 
-// Reads a whole file; throws panto::Error "PATH: cannot read file" when it cannot.
+// Reads a whole file; throws panto::Error "PATH: cannot read file" when it cannot, and when it
+// is not a regular file or is larger than kMaxTextFileBytes.
+inline constexpr std::uintmax_t kMaxTextFileBytes = 16u << 20;  // 16 MiB of YAML is no case
 std::string ReadTextFile(const std::string& path);
 
 // ---- template implementation
