@@ -588,7 +588,13 @@ int Report(const std::vector<std::string>& dirs, const std::string& out_file) {
 
 int main(int argc, char** argv) {
   // Before any OpenMP region: a passive wait unless the user chose one (panto/core/threads.h).
-  panto::ApplyWaitPolicy(argv);
+  // Only the commands that can run the flow solver's parallel loops need it: the re-execution
+  // doubles a command's start-up (0.15 s of loading libraries), which `validate`, `keys` or
+  // `calibrate` (no windowed model) have no reason to pay.
+  const std::string command = argc > 1 ? argv[1] : "";
+  if (command == "run" || command == "flow" || command == "sweep" || command == "excite" ||
+      command == "verify")
+    panto::ApplyWaitPolicy(argv);
 
   CLI::App app{
       "panto: pantograph-catenary dynamics of a high-speed train, in the open air and "

@@ -90,6 +90,13 @@ add_test(NAME cli.bad_input
          COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli/test_bad_input.sh $<TARGET_FILE:panto>
                  ${PROJECT_SOURCE_DIR})
 set_tests_properties(cli.bad_input PROPERTIES LABELS cli ENVIRONMENT "${panto_test_environment}")
+# 500 seeded mutations of the example cases through `panto validate`: no crash, no hang, every
+# refusal one line naming the entry (about 80 s).
+add_test(NAME cli.fuzz
+         COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli/test_fuzz.sh $<TARGET_FILE:panto>
+                 ${PROJECT_SOURCE_DIR} 500)
+set_tests_properties(cli.fuzz PROPERTIES LABELS cli TIMEOUT 900
+                                         ENVIRONMENT "${panto_test_environment}")
 add_test(NAME cli.layering
          COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli/test_layering.sh ${PROJECT_SOURCE_DIR})
 set_tests_properties(cli.layering PROPERTIES LABELS cli)

@@ -290,8 +290,8 @@ problems=""
 [ "$rc" -eq 1 ] || problems+=" exit=$rc (want 1)"
 [ "$(wc -l <"$work/stderr")" -eq 1 ] && grep -q "run failed" "$work/stderr" || problems+=" stderr: $(cat "$work/stderr")"
 grep -q "pass" "$work/stdout" && problems+=" a verdict printed: $(grep pass "$work/stdout")"
-python3 -c "import json,sys; d=json.load(open('$work/failed/summary.json')); sys.exit(0 if d['status']=='failed' and d.get('en50367',{}).get('pass',False) is False else 1)" \
-  || problems+=" summary.json: a failed run with en50367.pass true"
+grep -q '"status": "failed"' "$work/failed/summary.json" || problems+=" summary.json: status not failed"
+grep -q '"pass": true' "$work/failed/summary.json" && problems+=" summary.json: a failed run with en50367.pass true"
 if [ -n "$problems" ]; then echo "FAIL numerical_failure:$problems"; failures=$((failures + 1)); else echo "ok   numerical_failure: $(cat "$work/stderr")"; passes=$((passes + 1)); fi
 
 # Bare panto: the commands, exit 0.
