@@ -111,10 +111,12 @@ void PrintRun(const panto::RunSummary& r) {
                 cf.stat_max, cf.stat_min, cf.loss_percent);
     // A failed run's statistics cover part of the line: no verdict is drawn from them.
     if (r.ok())
-      std::printf("  EN 50367 at %.0f km/h: mean %.2f <= %.3f N %s, std %.2f <= %.3f N %s: %s\n",
-                  en.speed_kmh, cf.basic.mean, en.fm_limit_n, en.mean_ok ? "yes" : "NO",
-                  cf.basic.std, en.sigma_limit_n, en.sigma_ok ? "yes" : "NO",
-                  en.pass ? "pass" : "FAIL");
+      std::printf(
+          "  EN 50367 at %.0f km/h: mean %.2f <= %.3f N %s, std %.2f <= %.3f N %s, mean-3s "
+          "%.2f > 0 N %s: %s\n",
+          en.speed_kmh, cf.basic.mean, en.fm_limit_n, en.mean_ok ? "yes" : "NO", cf.basic.std,
+          en.sigma_limit_n, en.sigma_ok ? "yes" : "NO", en.stat_min_n,
+          en.stat_min_ok ? "yes" : "NO", en.pass ? "pass" : "FAIL");
     else
       std::printf("  EN 50367: no verdict (the run failed)\n");
   }

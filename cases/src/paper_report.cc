@@ -159,7 +159,10 @@ std::string Table1Section(const Runs& runs, const Signals& signals, const YAML::
     if (std::isfinite(s[kMean]) && std::isfinite(s[kStd])) {
       const En50367Check en =
           CheckEn50367(360.0 / 3.6, Statistics{s[kMax], s[kMin], s[kMean], s[kStd]});
-      verdict = en.pass ? "pass" : (en.mean_ok ? "fails (std)" : "fails (mean)");
+      verdict = en.pass ? "pass"
+                : !en.mean_ok ? "fails (mean)"
+                : !en.sigma_ok ? "fails (std)"
+                               : "fails (mean - 3 std <= 0)";
     }
     out += "| " + label + " | " + who + " | " + Number(s[kMax], "%.2f") + " | " +
            Number(s[kMin], "%.2f") + " | " + Number(s[kMean], "%.2f") + " | " +

@@ -55,6 +55,8 @@ nlohmann::json En50367Json(const En50367Check& en, const Statistics& cf) {
           {"std", cf.std},
           {"mean_ok", en.mean_ok},
           {"sigma_ok", en.sigma_ok},
+          {"stat_min", en.stat_min_n},
+          {"stat_min_ok", en.stat_min_ok},
           {"pass", en.pass}};
 }
 

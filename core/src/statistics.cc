@@ -79,7 +79,9 @@ En50367Check CheckEn50367(double speed_mps, const Statistics& contact_force) {
   check.sigma_limit_n = 0.3 * check.fm_limit_n;
   check.mean_ok = contact_force.mean <= check.fm_limit_n;
   check.sigma_ok = contact_force.std <= check.sigma_limit_n;
-  check.pass = check.mean_ok && check.sigma_ok;
+  check.stat_min_n = contact_force.mean - 3.0 * contact_force.std;
+  check.stat_min_ok = check.stat_min_n > 0.0;
+  check.pass = check.mean_ok && check.sigma_ok && check.stat_min_ok;
   return check;
 }
 

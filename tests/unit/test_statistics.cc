@@ -70,6 +70,15 @@ TEST(En50367, Limits) {
   EXPECT_TRUE(check.pass);
   EXPECT_FALSE(CheckEn50367(100.0, Statistics{0, 0, 196.0, 10}).pass);
   EXPECT_FALSE(CheckEn50367(100.0, Statistics{0, 0, 150.0, 60}).pass);
+  // The statistical minimum: 70 N with a std of 25 N is within both upper limits, but
+  // mean - 3 std = -5 N expects the strip to leave the wire.
+  const auto low = CheckEn50367(100.0, Statistics{0, 0, 70.0, 25.0});
+  EXPECT_TRUE(low.mean_ok);
+  EXPECT_TRUE(low.sigma_ok);
+  EXPECT_NEAR(low.stat_min_n, -5.0, 1e-12);
+  EXPECT_FALSE(low.stat_min_ok);
+  EXPECT_FALSE(low.pass);
+  EXPECT_TRUE(CheckEn50367(100.0, Statistics{0, 0, 70.0, 22.0}).stat_min_ok);
 }
 
 }  // namespace

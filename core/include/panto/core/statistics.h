@@ -44,14 +44,19 @@ struct ContactForceStatistics {
 ContactForceStatistics ComputeContactForceStatistics(std::span<const double> force_n);
 
 // EN 50367 (AC lines): the mean contact force must not exceed F_m = 0.00097 v^2 + 70 N with v
-// in km/h, and its standard deviation must not exceed 0.3 F_m. The paper prints 0.00094 but
-// evaluates 195.712 N at 360 km/h, which is the 0.00097 of the standard.
+// in km/h, its standard deviation must not exceed 0.3 F_m, and the statistical minimum
+// F_m - 3 sigma must stay positive (a contact force that the statistics expect to reach zero
+// loses the wire). The paper prints 0.00094 but evaluates 195.712 N at 360 km/h, which is the
+// 0.00097 of the standard. The standard's lower curve of the mean at high speed is not
+// checked: its text was not at hand to confirm it (docs/verification.md).
 struct En50367Check {
   double speed_kmh = 0.0;
   double fm_limit_n = 0.0;
   double sigma_limit_n = 0.0;
+  double stat_min_n = 0.0;  // mean - 3 std
   bool mean_ok = false;
   bool sigma_ok = false;
+  bool stat_min_ok = false;
   bool pass = false;
 };
 
