@@ -84,6 +84,10 @@ void BindOutputKeys(KeySchema& schema, OutputOptions* o) {
               "fraction of a segment shared with the next");
   schema.Choice("output.psd_window", &o->psd.window, WindowNames(), "Welch window");
   schema.Bool("output.figures", &o->figures, "write PNG figures (needs gnuplot)");
+  schema.Real("output.contact_force_filter_hz", &o->contact_force_filter_hz, "Hz",
+              Range::NonNegative(),
+              "low-pass cut-off of the contact force before its statistics (EN 50317/50318: "
+              "20; 0: the force as computed)");
 }
 }  // namespace
 
@@ -171,6 +175,13 @@ bool CaseOptions::IsValid(std::string* error) const {
       *error = line;
       return false;
     }
+  }
+  if (output.contact_force_filter_hz > 0 &&
+      output.contact_force_filter_hz >= 0.5 / run.output_dt_s) {
+    *error = "output.contact_force_filter_hz = " + FormatReal(output.contact_force_filter_hz) +
+             ": must be below the outputs' Nyquist frequency 1 / (2 run.output_dt_s) = " +
+             FormatReal(0.5 / run.output_dt_s) + " Hz";
+    return false;
   }
   if (run.output_dt_s > run.duration_s() / 4) {
     *error = "run.output_dt_s = " + FormatReal(run.output_dt_s) +

@@ -159,8 +159,8 @@ std::string Table1Section(const Runs& runs, const Signals& signals, const YAML::
     if (std::isfinite(s[kMean]) && std::isfinite(s[kStd])) {
       const En50367Check en =
           CheckEn50367(360.0 / 3.6, Statistics{s[kMax], s[kMin], s[kMean], s[kStd]});
-      verdict = en.pass ? "pass"
-                : !en.mean_ok ? "fails (mean)"
+      verdict = en.pass        ? "pass"
+                : !en.mean_ok  ? "fails (mean)"
                 : !en.sigma_ok ? "fails (std)"
                                : "fails (mean - 3 std <= 0)";
     }

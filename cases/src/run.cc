@@ -291,6 +291,7 @@ RunSummary SummarizePassage(const Case& c, const PassageSeries& series,
   r.distance_m = run.distance_m;
   r.duration_s = run.duration_s();
   r.output_dt_s = run.output_dt_s;
+  r.contact_force_filter_hz = c.options.output.contact_force_filter_hz;
   r.samples = series.size();
   const size_t first = FirstStatisticsSample(c, series);
   r.statistics_from_m = series.size() ? series.position_m[first] : 0.0;
@@ -300,6 +301,14 @@ RunSummary SummarizePassage(const Case& c, const PassageSeries& series,
       const auto values = Tail(*s.values, first);
       if (std::string(s.name) == "contact_force") {
         r.contact_force = ContactForce(values, Tail(series.in_contact, first));
+        if (const double fc = c.options.output.contact_force_filter_hz; fc > 0) {
+          // The statistics of the filtered force; loss of contact stays the force's own.
+          const std::vector<double> filtered = LowPassZeroPhase(*s.values, run.output_dt_s, fc);
+          ContactForceSummary f = *r.contact_force;
+          f.stats = ComputeContactForceStatistics(Tail(filtered, first));
+          f.stats.loss_percent = r.contact_force->stats.loss_percent;
+          r.contact_force = f;
+        }
         r.signals.push_back({s.name, s.unit, r.contact_force->stats.basic});
         r.en50367 = CheckEn50367(run.speed_mps, r.contact_force->stats.basic);
       } else {

@@ -186,6 +186,7 @@ nlohmann::json ToJson(const RunSummary& s) {
   j["distance_m"] = s.distance_m;
   j["duration_s"] = s.duration_s;
   j["output_dt_s"] = s.output_dt_s;
+  j["contact_force_filter_hz"] = s.contact_force_filter_hz;
   j["samples"] = s.samples;
   j["statistics_from_m"] = s.statistics_from_m;
   j["statistics_samples"] = s.statistics_samples;

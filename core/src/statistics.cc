@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <numbers>
 #include <vector>
 
 #include "panto/core/error.h"
@@ -68,6 +69,61 @@ ContactForceStatistics ComputeContactForceStatistics(std::span<const double> for
       std::count_if(force_n.begin(), force_n.end(), [](double f) { return f <= 0.0; });
   c.loss_percent = 100.0 * static_cast<double>(lost) / static_cast<double>(force_n.size());
   return c;
+}
+
+namespace {
+
+// One 2nd-order Butterworth section of a 4th-order low-pass (pole pair at angle `theta` from
+// the negative real axis of the analogue prototype), by the bilinear transform with the cut-off
+// prewarped.
+struct Biquad {
+  double b0, b1, b2, a1, a2;
+  void Run(std::vector<double>& x) const {
+    double x1 = x.front(), x2 = x.front(), y1 = x.front(), y2 = x.front();  // at rest at x[0]
+    for (double& v : x) {
+      const double y = b0 * v + b1 * x1 + b2 * x2 - a1 * y1 - a2 * y2;
+      x2 = x1;
+      x1 = v;
+      y2 = y1;
+      y1 = y;
+      v = y;
+    }
+  }
+};
+
+Biquad ButterworthSection(double k, double q) {
+  // H(s) = 1 / (s^2 + s/q + 1) with s = (1/k) (1 - z^-1) / (1 + z^-1), k = tan(pi fc dt).
+  const double k2 = k * k, norm = 1.0 / (1.0 + k / q + k2);
+  return {k2 * norm, 2.0 * k2 * norm, k2 * norm, 2.0 * (k2 - 1.0) * norm,
+          (1.0 - k / q + k2) * norm};
+}
+
+}  // namespace
+
+std::vector<double> LowPassZeroPhase(std::span<const double> x, double dt_s, double cutoff_hz) {
+  const double nyquist = 0.5 / dt_s;
+  PANTO_CHECK(cutoff_hz > 0 && cutoff_hz < nyquist, "low-pass cut-off ", cutoff_hz,
+              " Hz: must be above 0 and below the sampling's Nyquist frequency ", nyquist, " Hz");
+  if (x.size() < 3) return std::vector<double>(x.begin(), x.end());
+  const double k = std::tan(std::numbers::pi * cutoff_hz * dt_s);
+  // The two pole pairs of a 4th-order Butterworth: q = 1 / (2 cos(pi/8)), 1 / (2 cos(3 pi/8)).
+  const Biquad s1 = ButterworthSection(k, 1.0 / (2.0 * std::cos(std::numbers::pi / 8.0)));
+  const Biquad s2 = ButterworthSection(k, 1.0 / (2.0 * std::cos(3.0 * std::numbers::pi / 8.0)));
+  // Odd reflection about each end (2 x0 - x[i]) over a few time constants of the filter.
+  const size_t pad =
+      std::min(x.size() - 1, static_cast<size_t>(std::ceil(3.0 / (cutoff_hz * dt_s))));
+  std::vector<double> y;
+  y.reserve(x.size() + 2 * pad);
+  for (size_t i = pad; i >= 1; --i) y.push_back(2.0 * x.front() - x[i]);
+  y.insert(y.end(), x.begin(), x.end());
+  for (size_t i = 1; i <= pad; ++i) y.push_back(2.0 * x.back() - x[x.size() - 1 - i]);
+  for (int pass = 0; pass < 2; ++pass) {
+    s1.Run(y);
+    s2.Run(y);
+    std::reverse(y.begin(), y.end());
+  }
+  return std::vector<double>(y.begin() + static_cast<std::ptrdiff_t>(pad),
+                             y.begin() + static_cast<std::ptrdiff_t>(pad + x.size()));
 }
 
 double En50367MeanForceLimit(double speed_kmh) { return 0.00097 * speed_kmh * speed_kmh + 70.0; }

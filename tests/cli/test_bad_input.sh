@@ -270,6 +270,7 @@ expect_bad roof_samples "carbody.sample_dt_s = 1e-12 over 1000 m" track "$src/da
 expect_bad track_grid "carbody.track.grid_dx_m = 1e-09 over twice 1000 m" validate "$src/data/cases/open_air_360_vibration.yaml" --set carbody.track.grid_dx_m=1e-9
 expect_bad abs_tol_huge "run.abs_tol = 1e+300: must be in (0, 0.001]" run --set run.abs_tol=1e300
 expect_bad validate_device "/dev/zero: not a regular file" validate /dev/zero
+expect_bad filter_above_nyquist "output.contact_force_filter_hz = 1000: must be below the outputs' Nyquist frequency" run --set output.contact_force_filter_hz=1000
 printf 'pantograph: {include: /dev/zero}\n' >"$work/include_device.yaml"
 expect_bad include_device "/dev/zero: not a regular file" validate "$work/include_device.yaml"
 

@@ -5,6 +5,8 @@
 #include <fstream>
 
 #include "panto/cases/case.h"
+#include "panto/cases/run.h"
+#include "panto/core/statistics.h"
 #include "panto/core/case_file.h"
 #include "panto/core/error.h"
 #include "panto/flow/flow_case.h"
@@ -121,6 +123,32 @@ TEST(Case, ReferencePageIsCurrent) {
   const std::string page((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
   EXPECT_EQ(page, CaseReferenceMarkdown())
       << "docs/case_reference.md is stale: regenerate with `panto keys --markdown`";
+}
+
+}  // namespace
+}  // namespace panto
+
+namespace panto {
+namespace {
+
+// output.contact_force_filter_hz: the contact force's statistics are those of the filtered
+// force over the statistics stretch; its loss of contact is the force's own.
+TEST(Case, TheContactForceFilterSetsItsStatistics) {
+  const Case raw = LoadCase("", {"run.distance_m=200", "run.stats_skip_m=20"});
+  const Case filtered = LoadCase(
+      "", {"run.distance_m=200", "run.stats_skip_m=20", "output.contact_force_filter_hz=20"});
+  const RunResult a = RunCase(raw, ""), b = RunCase(filtered, "");
+  ASSERT_EQ(a.series.contact_force_n, b.series.contact_force_n);  // the same passage
+  const std::vector<double> f =
+      LowPassZeroPhase(a.series.contact_force_n, raw.options.run.output_dt_s, 20.0);
+  const size_t first = FirstStatisticsSample(raw, a.series);
+  const Statistics want = ComputeStatistics(std::span<const double>(f).subspan(first));
+  const auto& got = b.summary.contact_force->stats;
+  EXPECT_DOUBLE_EQ(got.basic.std, want.std);
+  EXPECT_DOUBLE_EQ(got.basic.max, want.max);
+  EXPECT_LT(got.basic.std, 0.8 * a.summary.contact_force->stats.basic.std);
+  EXPECT_EQ(got.loss_percent, a.summary.contact_force->stats.loss_percent);
+  EXPECT_EQ(b.summary.contact_force_filter_hz, 20.0);
 }
 
 }  // namespace

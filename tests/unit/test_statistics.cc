@@ -1,9 +1,11 @@
 // Statistics on hand-computed signals; the EN 50367 limits.
 #include <gtest/gtest.h>
+#include <numbers>
 
 #include <cmath>
 #include <vector>
 
+#include "panto/core/error.h"
 #include "panto/core/statistics.h"
 
 namespace panto {
@@ -45,7 +47,8 @@ TEST(Statistics, BatchMeansSeeTheCorrelationThatAPlainStandardErrorMisses) {
   EXPECT_LT(BatchMeansStandardError(x), 1e-12);
   // A slow drift over the record, which the batch means do see: a ramp 0..1 has batch means
   // 0.05, 0.15, ..., 0.95 and an error of 0.0957.
-  for (size_t k = 0; k < x.size(); ++k) x[k] = (static_cast<double>(k) + 0.5) / static_cast<double>(x.size());
+  for (size_t k = 0; k < x.size(); ++k)
+    x[k] = (static_cast<double>(k) + 0.5) / static_cast<double>(x.size());
   EXPECT_NEAR(BatchMeansStandardError(x), std::sqrt(55.0 / 6.0) / 10.0 / std::sqrt(10.0), 1e-9);
 }
 
@@ -56,6 +59,39 @@ TEST(ContactForceStatistics, StatisticalExtremesAndLoss) {
   EXPECT_DOUBLE_EQ(c.stat_max, c.basic.mean + 3 * c.basic.std);
   EXPECT_DOUBLE_EQ(c.stat_min, c.basic.mean - 3 * c.basic.std);
   EXPECT_DOUBLE_EQ(c.loss_percent, 20.0);  // 0 and -5: two samples of ten
+}
+
+// The 20 Hz low-pass of EN 50317/50318: forward-backward 4th-order Butterworth, so a gain of
+// |H|^2: 1 in the pass band, 1/2 at the cut-off, (f/fc)^-8 far above, and no phase lag.
+TEST(LowPassZeroPhase, GainAndPhaseOfTheForwardBackwardButterworth) {
+  const double dt = 5e-4, fc = 20.0;
+  auto amplitude_after = [&](double f, double* lag_samples) {
+    std::vector<double> x(40000);
+    for (size_t i = 0; i < x.size(); ++i)
+      x[i] = 100.0 + std::sin(2 * std::numbers::pi * f * static_cast<double>(i) * dt);
+    const std::vector<double> y = LowPassZeroPhase(x, dt, fc);
+    EXPECT_EQ(y.size(), x.size());
+    // Amplitude and lag by projection on the sinusoid in the middle (away from the ends).
+    double c = 0, s = 0, m = 0;
+    const size_t a = 10000, b = 30000;
+    for (size_t i = a; i < b; ++i) {
+      const double w = 2 * std::numbers::pi * f * static_cast<double>(i) * dt;
+      s += (y[i] - 100.0) * std::sin(w);
+      c += (y[i] - 100.0) * std::cos(w);
+      m += y[i];
+    }
+    EXPECT_NEAR(m / (b - a), 100.0, 1e-6);  // the mean kept
+    *lag_samples = std::atan2(-c, s) / (2 * std::numbers::pi * f * dt);
+    return 2.0 * std::hypot(s, c) / (b - a);
+  };
+  double lag = 0;
+  EXPECT_NEAR(amplitude_after(2.0, &lag), 1.0, 1e-3);
+  EXPECT_NEAR(lag, 0.0, 1e-3);
+  EXPECT_NEAR(amplitude_after(20.0, &lag), 0.5, 2e-3);
+  EXPECT_NEAR(lag, 0.0, 1e-2);
+  // The analogue 1 / (1 + (f/fc)^8) = 1.53e-5 at 80 Hz; the bilinear map bends it a little.
+  EXPECT_NEAR(amplitude_after(80.0, &lag), 1.53e-5, 0.15e-5);
+  EXPECT_THROW(LowPassZeroPhase(std::vector<double>(10, 1.0), dt, 1000.0), Error);
 }
 
 TEST(En50367, Limits) {

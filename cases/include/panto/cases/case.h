@@ -40,6 +40,9 @@ struct RunOptions {
 
 struct OutputOptions {
   WelchOptions psd;
+  // EN 50317 / EN 50318: the contact force low-pass filtered before its statistics (Hz; 0: the
+  // force as computed). docs/verification.md states the default's effect.
+  double contact_force_filter_hz = 0.0;
   bool figures = true;  // PNG figures through gnuplot
 };
 

@@ -106,6 +106,7 @@ struct RunSummary {
   std::string aero_model, pantograph, carbody, inflow;
   size_t pantograph_bodies = 0;
   double distance_m = 0, duration_s = 0, output_dt_s = 0;
+  double contact_force_filter_hz = 0;  // the contact force's low-pass before statistics (0: none)
   size_t samples = 0;
   double statistics_from_m = 0;
   size_t statistics_samples = 0;

@@ -2,6 +2,7 @@
 #pragma once
 
 #include <span>
+#include <vector>
 
 namespace panto {
 
@@ -42,6 +43,14 @@ struct ContactForceStatistics {
 
 // Precondition: `force_n` is uniformly sampled and not empty.
 ContactForceStatistics ComputeContactForceStatistics(std::span<const double> force_n);
+
+// The contact force as EN 50317 and EN 50318 take it for statistics: low-pass filtered at
+// `cutoff_hz` (20 Hz in the standards), here by a 4th-order Butterworth filter (two bilinear
+// biquads) run forward and backward, so without phase lag and with the gain squared (-6 dB at
+// the cut-off); the ends are padded by reflection to damp the start-up of the recursion.
+// `dt_s` is the sampling interval. The mean is kept to rounding. Throws panto::Error for a
+// cut-off at or above the Nyquist frequency.
+std::vector<double> LowPassZeroPhase(std::span<const double> x, double dt_s, double cutoff_hz);
 
 // EN 50367 (AC lines): the mean contact force must not exceed F_m = 0.00097 v^2 + 70 N with v
 // in km/h, its standard deviation must not exceed 0.3 F_m, and the statistical minimum
