@@ -178,6 +178,24 @@ RunModels BuildRunModels(const Case& c, std::shared_ptr<const PassageInputs> inp
   return m;
 }
 
+// A fresh run into a directory that held another run: that run's files go first (OpenRunDirectory
+// has removed its summary.json), so a failed run does not leave the old figures and series
+// beside its own summary, and nothing in the directory is older than the run. A resumed run
+// keeps them: they are its own.
+void RemoveEarlierRun(const std::string& out_dir) {
+  // Only panto's own names: a directory given with --out may hold the user's files too.
+  static const char* const kFiles[] = {
+      "timeseries.csv", "psd.csv", "phase.csv", "snapshots.h5", "checkpoint.h5",
+      "equivalent_lumped.yaml", "case.yaml"};
+  static const char* const kFigures[] = {"contact_force", "strip_displacement",
+                                         "strip_acceleration", "psd", "phase", "aero_lift"};
+  const fs::path dir(out_dir);
+  std::error_code ec;
+  for (const char* f : kFiles) fs::remove(dir / f, ec);
+  for (const char* f : kFigures)
+    for (const char* ext : {".png", ".gp"}) fs::remove(dir / (std::string(f) + ext), ec);
+}
+
 // A run that ends before its passage starts: a roof or inflow model failed numerically. The
 // summary says why; there is no series to write.
 RunResult FailedBeforeThePassage(const Case& c, const RunModels& m, const std::string& out_dir) {
@@ -190,6 +208,7 @@ RunResult FailedBeforeThePassage(const Case& c, const RunModels& m, const std::s
   result.summary.inflow_info = m.inputs->inflow.info;
   if (!out_dir.empty()) {
     OpenRunDirectory(out_dir);
+    RemoveEarlierRun(out_dir);
     CloseRunDirectory(out_dir, c.text, ToJson(result.summary));
   }
   return result;
@@ -415,11 +434,10 @@ RunResult RunCase(const Case& c, const std::string& out_dir, bool progress, bool
   RunModels m = BuildRunModels(c, std::move(inputs));
   if (!m.failure.empty()) return FailedBeforeThePassage(c, m, out_dir);
   const bool windowed = static_cast<bool>(m.aero.windowed);
-  const std::string checkpoint = (fs::path(out_dir) / "checkpoint.h5").string();
   if (!out_dir.empty()) {
     OpenRunDirectory(out_dir);
-    // A fresh run must not leave an older run's checkpoint to be resumed.
-    if (!resume) fs::remove(checkpoint);
+    // A fresh run must not leave an older run's checkpoint to be resumed, nor its outputs.
+    if (!resume) RemoveEarlierRun(out_dir);
   }
 
   RunResult result;

@@ -283,7 +283,9 @@ printf 'time_s,lift_strip_support_n\n0,0\n10,0\n' >"$work/loads_nocol.csv"
 expect_bad validate_prescribed_column "missing column 'lift_bracket_n'" validate "$src/data/cases/open_air_360_no_wind.yaml" --set run.aero_model=prescribed --set aero.prescribed_file="$work/loads_nocol.csv"
 
 # A numerical failure: exit 1, one line on stderr naming it, no verdict printed, and
-# summary.json's EN 50367 not a pass.
+# summary.json's EN 50367 not a pass; into the directory of an earlier good run, whose files
+# must not stay beside the failed summary.
+"$panto" run "$src/data/cases/open_air_360_no_wind.yaml" --set run.distance_m=50 --out "$work/failed" -q >/dev/null 2>&1
 "$panto" run "$src/data/cases/open_air_360_no_wind.yaml" --set run.distance_m=50 \
   --set run.rel_tol=1e-17 --set run.abs_tol=1e-30 --out "$work/failed" >"$work/stdout" 2>"$work/stderr"
 rc=$?
@@ -293,6 +295,9 @@ problems=""
 grep -q "pass" "$work/stdout" && problems+=" a verdict printed: $(grep pass "$work/stdout")"
 grep -q '"status": "failed"' "$work/failed/summary.json" || problems+=" summary.json: status not failed"
 grep -q '"pass": true' "$work/failed/summary.json" && problems+=" summary.json: a failed run with en50367.pass true"
+for f in psd.csv phase.csv contact_force.png psd.png; do
+  [ -e "$work/failed/$f" ] && problems+=" the earlier run's $f left beside the failed summary"
+done
 if [ -n "$problems" ]; then echo "FAIL numerical_failure:$problems"; failures=$((failures + 1)); else echo "ok   numerical_failure: $(cat "$work/stderr")"; passes=$((passes + 1)); fi
 
 # Bare panto: the commands, exit 0.
