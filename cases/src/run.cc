@@ -68,28 +68,64 @@ Table TimeSeriesTable(const PassageSeries& s) {
   return t;
 }
 
-void WriteFigures(const std::string& dir, const Case& c, std::vector<std::string>* warnings) {
+void WriteFigures(const std::string& dir, const Case& c, const RunSummary& summary,
+                  std::vector<std::string>* warnings) {
   const std::string ts = "timeseries.csv", psd = "psd.csv", phase = "phase.csv";
   const std::string where = c.name + ", " + FormatReal(c.options.run.speed_mps * 3.6) + " km/h";
-  auto line = [&](const char* title, const char* y_label, const char* column) {
-    return PlotPanel{std::string(title) + " (" + where + ")",
-                     "position along the line (m)",
-                     y_label,
-                     false,
-                     false,
-                     {{ts, "position_m", column, title}}};
+  // The tunnel's portals on every plot against position, where the run passes them.
+  std::vector<PlotLine> portals;
+  if (c.options.run.inflow == InflowKind::kTunnel) {
+    const double entrance = c.options.tunnel.entrance_position_m;
+    portals = {{entrance, "entrance portal"},
+               {entrance + c.options.tunnel.length_m, "exit portal"}};
+  }
+  auto line = [&](const char* title, const char* y_label, const char* column, double scale = 1.0) {
+    PlotPanel p{std::string(title) + " (" + where + ")",
+                "position along the line (m)",
+                y_label,
+                false,
+                false,
+                {{ts, "position_m", column, title, 1.0, scale}}};
+    p.marks = portals;
+    return p;
   };
+  // The contact force with its mean, mean +- 3 sigma and EN 50367's limit of the mean.
+  PlotPanel force = line("contact force", "F_n (N)", "contact_force_n");
+  if (summary.contact_force) {
+    const Statistics& st = summary.contact_force->stats.basic;
+    force.levels = {{st.mean, "mean " + FormatReal(std::round(st.mean * 100) / 100) + " N"},
+                    {st.mean + 3 * st.std, "mean + 3 sigma"},
+                    {st.mean - 3 * st.std, "mean - 3 sigma"}};
+    if (summary.en50367)
+      force.levels.push_back({summary.en50367->fm_limit_n, "EN 50367 limit of the mean"});
+    if (summary.contact_force_filter_hz > 0)
+      force.title += ", statistics of the force filtered at " +
+                     FormatReal(summary.contact_force_filter_hz) + " Hz";
+  }
+  // Spectra on a linear axis up to 50 Hz, where the catenary's and the pantograph's
+  // frequencies are; the segment length sets the resolution.
+  const WelchOptions& w = c.options.output.psd;
+  const std::string welch = " (Welch, " + NameOf(WindowNames(), w.window) + " segments of " +
+                            FormatReal(w.segment_s) + " s)";
   auto spectrum = [&](const char* title, const char* unit, const char* column, const char* label) {
-    return PlotPanel{
-        title, "frequency (Hz)", unit, true, true, {{psd, "frequency_hz", column, label}}};
+    PlotPanel p{std::string(title) + welch,
+                "frequency (Hz)",
+                unit,
+                false,
+                true,
+                {{psd, "frequency_hz", column, label}}};
+    p.x_min = 0;
+    p.x_max = std::min(50.0, 0.5 / c.options.run.output_dt_s);
+    return p;
   };
   struct Figure {
     const char* file;
     std::vector<PlotPanel> panels;
   };
   std::vector<Figure> figures = {
-      {"contact_force.png", {line("contact force", "F_n (N)", "contact_force_n")}},
-      {"strip_displacement.png", {line("strip displacement", "u_s (m)", "strip_displacement_m")}},
+      {"contact_force.png", {force}},
+      {"strip_displacement.png",
+       {line("strip displacement", "u_s (mm)", "strip_displacement_m", 1000.0)}},
       {"strip_acceleration.png",
        {line("strip acceleration", "a_s (m/s^2)", "strip_acceleration_mps2")}},
       {"psd.png",
@@ -99,23 +135,25 @@ void WriteFigures(const std::string& dir, const Case& c, std::vector<std::string
         spectrum("PSD of the strip acceleration", "(m/s^2)^2/Hz",
                  "strip_acceleration_m2_per_s4_per_hz", "strip acceleration")}},
       {"phase.png",
-       {PlotPanel{"phase diagram of the contact strip (" + where + ")",
-                  "u_s (m)",
-                  "du_s/dt (m/s)",
-                  false,
-                  false,
-                  {{phase, "strip_displacement_m", "strip_velocity_mps", "strip"}}}}},
+       {PlotPanel{
+           "phase diagram of the contact strip (" + where + ", the statistics stretch)",
+           "u_s (mm)",
+           "du_s/dt (mm/s)",
+           false,
+           false,
+           {{phase, "strip_displacement_m", "strip_velocity_mps", "strip", 1000.0, 1000.0}}}}},
   };
   if (c.options.run.aero_model != "none") {
-    figures.push_back({"aero_lift.png",
-                       {PlotPanel{"aerodynamic lift (" + where + ")",
-                                  "position along the line (m)",
-                                  "lift (N)",
-                                  false,
-                                  false,
-                                  {{ts, "position_m", "lift_strip_support_n", "strip + support"},
-                                   {ts, "position_m", "lift_bracket_n", "bracket"},
-                                   {ts, "position_m", "lift_panhead_n", "panhead"}}}}});
+    PlotPanel lift{"aerodynamic lift (" + where + ")",
+                   "position along the line (m)",
+                   "lift (N)",
+                   false,
+                   false,
+                   {{ts, "position_m", "lift_strip_support_n", "strip + support"},
+                    {ts, "position_m", "lift_bracket_n", "bracket"},
+                    {ts, "position_m", "lift_panhead_n", "panhead"}}};
+    lift.marks = portals;
+    figures.push_back({"aero_lift.png", {lift}});
   }
   for (const auto& f : figures) {
     const std::string problem = PlotPng((fs::path(dir) / f.file).string(), f.panels);
@@ -184,11 +222,11 @@ RunModels BuildRunModels(const Case& c, std::shared_ptr<const PassageInputs> inp
 // keeps them: they are its own.
 void RemoveEarlierRun(const std::string& out_dir) {
   // Only panto's own names: a directory given with --out may hold the user's files too.
-  static const char* const kFiles[] = {
-      "timeseries.csv", "psd.csv", "phase.csv", "snapshots.h5", "checkpoint.h5",
-      "equivalent_lumped.yaml", "case.yaml"};
-  static const char* const kFigures[] = {"contact_force", "strip_displacement",
-                                         "strip_acceleration", "psd", "phase", "aero_lift"};
+  static const char* const kFiles[] = {"timeseries.csv", "psd.csv",       "phase.csv",
+                                       "snapshots.h5",   "checkpoint.h5", "equivalent_lumped.yaml",
+                                       "case.yaml"};
+  static const char* const kFigures[] = {
+      "contact_force", "strip_displacement", "strip_acceleration", "psd", "phase", "aero_lift"};
   const fs::path dir(out_dir);
   std::error_code ec;
   for (const char* f : kFiles) fs::remove(dir / f, ec);
@@ -477,7 +515,7 @@ RunResult RunCase(const Case& c, const std::string& out_dir, bool progress, bool
     WriteTextFileAtomic((dir / "equivalent_lumped.yaml").string(), equivalent_yaml);
   if (summary.ok() && s.size() - FirstStatisticsSample(c, s) >= 2) {
     WriteSpectraAndPhase(out_dir, c, s, &summary);
-    if (o.output.figures) WriteFigures(out_dir, c, &summary.warnings);
+    if (o.output.figures) WriteFigures(out_dir, c, summary, &summary.warnings);
   }
   CloseRunDirectory(out_dir, c.text, ToJson(summary));
   return result;

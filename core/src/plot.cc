@@ -1,5 +1,8 @@
 #include "panto/core/plot.h"
 
+#include <algorithm>
+#include <cstdio>
+
 #include <cstdlib>
 #include <filesystem>
 
@@ -22,6 +25,12 @@ std::string ShellQuote(const std::string& text) {
   for (char c : text) out += c == '\'' ? std::string("'\\''") : std::string(1, c);
   return out + "'";
 }
+std::string Number(double v) {
+  char buffer[40];
+  std::snprintf(buffer, sizeof buffer, "%.10g", v);
+  return buffer;
+}
+
 }  // namespace
 
 bool GnuplotAvailable() { return std::system("command -v gnuplot >/dev/null 2>&1") == 0; }
@@ -33,7 +42,8 @@ std::string PlotPng(const std::string& png_path, const std::vector<PlotPanel>& p
   const int height = panel_height_px * static_cast<int>(panels.size());
   std::string gp;
   gp += "set datafile separator ','\nset datafile columnheaders\nset grid\n";
-  gp += "set key top right\n";
+  // The legend beside the panel, never over the curves.
+  gp += "set key outside right top vertical\n";
   if (panels.size() > 1) gp += "set multiplot layout " + std::to_string(panels.size()) + ",1\n";
   for (const auto& panel : panels) {
     gp += "set title " + Quote(panel.title) + " noenhanced\n";
@@ -42,12 +52,31 @@ std::string PlotPng(const std::string& png_path, const std::vector<PlotPanel>& p
     gp += panel.log_x ? "set logscale x\n" : "unset logscale x\n";
     gp += panel.log_y ? "set logscale y\nset format y '10^{%L}'\n"
                       : "unset logscale y\nset format y '%g'\n";
+    gp += panel.x_max > panel.x_min
+              ? "set xrange [" + Number(panel.x_min) + ":" + Number(panel.x_max) + "]\n"
+              : "set xrange [*:*]\n";
+    gp += "unset arrow\nunset label\n";
+    for (const auto& m : panel.marks) {
+      gp += "set arrow from " + Number(m.at) + ", graph 0 to " + Number(m.at) +
+            ", graph 1 nohead dt 3 lw 1.5 lc rgb 'gray40'\n";
+      gp += "set label " + Quote(m.title) + " at " + Number(m.at) +
+            ", graph 1.04 center noenhanced textcolor rgb 'gray30'\n";
+    }
+    auto column = [](const std::string& name, double scale) {
+      return scale == 1.0 ? Quote(name) : "(column(" + Quote(name) + ") * " + Number(scale) + ")";
+    };
     gp += "plot ";
     for (size_t i = 0; i < panel.series.size(); ++i) {
       const auto& s = panel.series[i];
-      gp += (i ? ", \\\n     " : "") + Quote(s.csv) + " using " + Quote(s.x_column) + ":" +
-            Quote(s.y_column) + " with lines lw 1.2 title " + Quote(s.title) + " noenhanced";
+      gp += (i ? ", \\\n     " : "") + Quote(s.csv) + " using " + column(s.x_column, s.x_scale) +
+            ":" + column(s.y_column, s.y_scale) + " with lines lw 1.2 title " + Quote(s.title) +
+            " noenhanced";
     }
+    const char* colours[] = {"'black'", "'dark-orange'", "'dark-orange'", "'red'", "'red'"};
+    for (size_t i = 0; i < panel.levels.size(); ++i)
+      gp += ", \\\n     " + Number(panel.levels[i].at) + " with lines dt 2 lw 1.5 lc rgb " +
+            colours[std::min<size_t>(i, 4)] + " title " + Quote(panel.levels[i].title) +
+            " noenhanced";
     gp += "\n";
   }
   if (panels.size() > 1) gp += "unset multiplot\n";
