@@ -492,7 +492,7 @@ int Sweep(const SweepArgs& a) {
 }
 
 int Validate(const std::string& case_path, const std::vector<std::string>& overrides, bool quiet) {
-  if (panto::flow::IsFlowCaseFile(case_path)) {
+  if (std::filesystem::exists(case_path) && panto::flow::IsFlowCaseFile(case_path)) {
     const panto::flow::FlowCase c = panto::flow::LoadFlowCase(case_path, overrides);
     if (!quiet) {
       std::printf("effective parameters:\n%s", c.effective.c_str());
@@ -608,9 +608,22 @@ int main(int argc, char** argv) {
   std::vector<std::string> overrides;
   bool quiet = false, markdown = false;
 
+  // A case file, or the name of a built-in example case (`panto cases`).
+  const CLI::Validator case_file(
+      [](std::string& path) -> std::string {
+        std::error_code ec;
+        if (std::filesystem::is_regular_file(path, ec)) return "";
+        if (std::filesystem::exists(path, ec)) return "not a regular file: " + path;
+        for (const auto& [name, doc] : panto::BuiltInCases())
+          if (name == path) return "";
+        return "no such case file, nor a built-in case of that name (panto cases lists them): " +
+               path;
+      },
+      "FILE|CASE");
   auto* run = app.add_subcommand("run", "Run a case and write its run directory");
-  run->add_option("case", case_path, "Case file (YAML); omitted: the built-in default case")
-      ->check(CLI::ExistingFile);
+  run->add_option("case", case_path,
+                  "Case file (YAML) or built-in case name; omitted: the built-in default case")
+      ->check(case_file);
   run->add_option("--out,-o", out_dir, "Run directory (default: out/<case name>)");
   run->add_option("--set,-s", overrides, "Override a key: --set run.speed_mps=116.67")->take_all();
   run->add_flag("--quiet,-q", quiet, "Print only the brief report");
@@ -623,7 +636,7 @@ int main(int argc, char** argv) {
       "track", "Synthesise the track irregularity and the car body's roof motion alone");
   track->add_option("case", case_path, "Case file with carbody.model: vehicle")
       ->required()
-      ->check(CLI::ExistingFile);
+      ->check(case_file);
   track->add_option("--out,-o", out_dir, "Output directory (default: out/<case name>_track)");
   track->add_option("--set,-s", overrides, "Override a key")->take_all();
   track->add_flag("--quiet,-q", quiet, "Print only the brief report");
@@ -631,7 +644,7 @@ int main(int argc, char** argv) {
   auto* tunnel = app.add_subcommand("tunnel", "Run the 1D train-tunnel flow alone");
   tunnel->add_option("case", case_path, "Case file with run.inflow: tunnel")
       ->required()
-      ->check(CLI::ExistingFile);
+      ->check(case_file);
   tunnel->add_option("--out,-o", out_dir, "Output directory (default: out/<case name>_tunnel)");
   tunnel->add_option("--set,-s", overrides, "Override a key")->take_all();
   tunnel->add_flag("--quiet,-q", quiet, "Print only the brief report");
@@ -741,7 +754,9 @@ int main(int argc, char** argv) {
   sweep->add_flag("--quiet,-q", sweep_args.quiet, "Print only the result");
 
   auto* validate = app.add_subcommand("validate", "Check a case file without running it");
-  validate->add_option("case", case_path, "Case file (YAML)")->required()->check(CLI::ExistingFile);
+  validate->add_option("case", case_path, "Case file (YAML) or built-in case name")
+      ->required()
+      ->check(case_file);
   validate->add_option("--set,-s", overrides, "Override a key")->take_all();
   validate->add_flag("--quiet,-q", quiet, "Print only the verdict");
 
@@ -762,6 +777,8 @@ int main(int argc, char** argv) {
       ->check(CLI::ExistingDirectory);
   report->add_option("--out,-o", report_file, "Also write the report to this file");
 
+  auto* cases = app.add_subcommand(
+      "cases", "List the built-in example cases (panto run NAME runs one by name)");
   auto* keys = app.add_subcommand(
       "keys", "List every key of case files and flow case files with unit, default and range");
   keys->add_flag("--markdown", markdown, "Print the reference page (docs/case_reference.md)");
@@ -821,6 +838,14 @@ int main(int argc, char** argv) {
     if (verify->parsed()) return Verify(check_names, out_dir, list_checks);
     if (report->parsed()) return Report(report_dirs, report_file);
     if (keys->parsed()) return Keys(markdown);
+    if (cases->parsed()) {
+      for (const auto& [name, doc] : panto::BuiltInCases())
+        std::printf("%-36s %s\n", name.c_str(), doc.c_str());
+      std::printf(
+          "\npanto run NAME runs one (a file of that name here comes first); its text: "
+          "data/cases/NAME.yaml\n");
+      return 0;
+    }
   } catch (const panto::Error& e) {
     std::fprintf(stderr, "panto: error: %s\n", e.what());
     return kExitBadInput;

@@ -1,10 +1,15 @@
 #include "panto/cases/case.h"
 
+#include <algorithm>
 #include <cstdio>
+#include <filesystem>
 
 #include "panto/cases/load_models.h"
 #include "panto/core/error.h"
+#include "panto/core/io.h"
 #include "panto/flow/flow_case.h"
+
+namespace fs = std::filesystem;
 
 namespace panto {
 
@@ -205,7 +210,41 @@ bool CaseOptions::IsValid(std::string* error) const {
   return true;
 }
 
+std::vector<std::pair<std::string, std::string>> BuiltInCases() {
+  std::vector<std::pair<std::string, std::string>> cases;
+  for (const auto& file : BuiltInDataFiles()) {
+    const fs::path p(file);
+    if (p.parent_path() != "cases" || p.extension() != ".yaml") continue;
+    // The header's first line says what the case is.
+    std::string first;
+    for (const std::string& line : SplitLines(ReadDataFile(file))) {
+      if (line.rfind("# ", 0) == 0) {
+        first = line.substr(2);
+        break;
+      }
+    }
+    cases.emplace_back(p.stem().string(), first);
+  }
+  std::sort(cases.begin(), cases.end());
+  return cases;
+}
+
 Case LoadCase(const std::string& path, const std::vector<std::string>& overrides) {
+  // A bare name that is no file here: the built-in example case of that name.
+  std::error_code ec;
+  if (!path.empty() && path.find('/') == std::string::npos &&
+      fs::path(path).extension() != ".yaml" && !fs::exists(path, ec)) {
+    for (const auto& [name, doc] : BuiltInCases()) {
+      if (name != path) continue;
+      Case c = LoadCaseOf<Case>("", overrides, ReadDataFile("cases/" + name + ".yaml"),
+                                "data/cases/" + name + ".yaml (built in)");
+      if (c.options.run.name.empty()) c.name = name;
+      return c;
+    }
+    throw Error(path +
+                ": no such case file, nor a built-in case of that name (panto cases "
+                "lists them)");
+  }
   const std::string default_text =
       path.empty() ? ReadDataFile(std::string("cases/") + kDefaultCase + ".yaml") : "";
   Case c = LoadCaseOf<Case>(path, overrides, default_text,

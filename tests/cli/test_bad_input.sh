@@ -269,7 +269,7 @@ expect_bad tunnel_cells_overflow "tunnel.cell_m = 1e-09 would make 4.8e+11 cells
 expect_bad roof_samples "carbody.sample_dt_s = 1e-12 over 1000 m" track "$src/data/cases/open_air_360_vibration.yaml" --set carbody.sample_dt_s=1e-12
 expect_bad track_grid "carbody.track.grid_dx_m = 1e-09 over twice 1000 m" validate "$src/data/cases/open_air_360_vibration.yaml" --set carbody.track.grid_dx_m=1e-9
 expect_bad abs_tol_huge "run.abs_tol = 1e+300: must be in (0, 0.001]" run --set run.abs_tol=1e300
-expect_bad validate_device "/dev/zero: not a regular file" validate /dev/zero
+expect_bad validate_device "not a regular file: /dev/zero" validate /dev/zero
 expect_bad filter_above_nyquist "output.contact_force_filter_hz = 1000: must be below the outputs' Nyquist frequency" run --set output.contact_force_filter_hz=1000
 printf 'pantograph: {include: /dev/zero}\n' >"$work/include_device.yaml"
 expect_bad include_device "/dev/zero: not a regular file" validate "$work/include_device.yaml"
@@ -299,6 +299,17 @@ for f in psd.csv phase.csv contact_force.png psd.png; do
   [ -e "$work/failed/$f" ] && problems+=" the earlier run's $f left beside the failed summary"
 done
 if [ -n "$problems" ]; then echo "FAIL numerical_failure:$problems"; failures=$((failures + 1)); else echo "ok   numerical_failure: $(cat "$work/stderr")"; passes=$((passes + 1)); fi
+
+# Built-in cases by name: listed by `panto cases`, run by name from any folder; an unknown
+# name refused.
+expect_bad case_name_unknown "no such case file, nor a built-in case of that name (panto cases lists them)" run no_such_case
+if "$panto" cases | grep -q "^open_air_360_no_wind " &&
+   (cd "$work" && "$panto" run open_air_360_no_wind --set run.distance_m=50 --set output.figures=false \
+      --out "$work/by_name" -q >/dev/null 2>&1) && grep -q '"status": "success"' "$work/by_name/summary.json"; then
+  echo "ok   case_by_name: listed and run by name"; passes=$((passes + 1))
+else
+  echo "FAIL case_by_name: panto cases / panto run NAME"; failures=$((failures + 1))
+fi
 
 # Bare panto: the commands, exit 0.
 "$panto" >"$work/stdout" 2>"$work/stderr"

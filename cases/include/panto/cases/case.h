@@ -90,9 +90,14 @@ struct Case : LoadedCaseFile {
   CaseOptions options;
 };
 
-// Loads `path` ("" = the built-in default case), applies `overrides` ("key=value") and
+// Loads `path` ("" = the built-in default case; a name that is no file = that built-in case),
+// applies `overrides` ("key=value") and
 // validates. Throws panto::Error with a one-line message on any bad input.
 Case LoadCase(const std::string& path, const std::vector<std::string>& overrides);
+
+// The example cases built into the program (data/cases/*.yaml): name and the first line of
+// each one's header. `LoadCase(NAME)` loads one by name when NAME is no file.
+std::vector<std::pair<std::string, std::string>> BuiltInCases();
 
 // The name of the built-in default case (data/cases/<name>.yaml).
 inline constexpr const char* kDefaultCase = "open_air_360_quasi_steady";

@@ -1,0 +1,20 @@
+#!/usr/bin/env bash
+# The default test suite under AddressSanitizer and UndefinedBehaviorSanitizer: a separate
+# build in build-asan/ (RelWithDebInfo, -fsanitize=address,undefined, every UB report fatal),
+# then the README's test command against it. Not in CI: the instrumented build and suite take
+# about three times the plain ones; docs/verification.md has the last result.
+# Usage: bash scripts/sanitize.sh [CTEST_ARGS...]   (e.g. -R Calibration)
+set -euo pipefail
+cd "$(dirname "$0")/.."
+bash scripts/install_deps.sh
+flags="-fsanitize=address,undefined -fno-sanitize-recover=undefined -fno-omit-frame-pointer"
+cmake -S . -B build-asan -DCMAKE_BUILD_TYPE=RelWithDebInfo -DPANTO_BUILD_BENCH=OFF \
+  -DCMAKE_CXX_FLAGS="$flags" -DCMAKE_C_FLAGS="$flags" \
+  -DCMAKE_EXE_LINKER_FLAGS="-fsanitize=address,undefined" \
+  -DCMAKE_SHARED_LINKER_FLAGS="-fsanitize=address,undefined"
+cmake --build build-asan -j"$(nproc)"
+# Leaks are reported too; OpenMPI's and gmsh's own allocations at exit are not panto's.
+export ASAN_OPTIONS="detect_leaks=1:abort_on_error=1:strict_string_checks=1"
+export LSAN_OPTIONS="suppressions=$PWD/scripts/sanitize.supp:print_suppressions=0"
+export UBSAN_OPTIONS="print_stacktrace=1:halt_on_error=1"
+ctest --test-dir build-asan -LE 'long|bitwise' --output-on-failure -j"$(nproc)" --timeout 3000 "$@"
