@@ -64,6 +64,9 @@ void PrintWarnings(const std::vector<std::string>& warnings) {
 
 // Loads the case, fills in the default output folder out/<case><suffix> and, unless quiet,
 // prints what is run with every key's effective value.
+// --verbose: every key in the effective parameters, not only the case's own choices.
+bool g_verbose = false;
+
 panto::Case LoadAndAnnounce(const char* command, const std::string& case_path,
                             const std::vector<std::string>& overrides, const char* suffix,
                             bool quiet, std::string* out_dir) {
@@ -71,7 +74,7 @@ panto::Case LoadAndAnnounce(const char* command, const std::string& case_path,
   if (out_dir->empty()) *out_dir = (std::filesystem::path("out") / (c.name + suffix)).string();
   if (!quiet) {
     std::printf("panto %s: case %s (%s)\n", command, c.name.c_str(), c.source.c_str());
-    std::printf("effective parameters:\n%s", c.effective.c_str());
+    std::printf("effective parameters:\n%s", panto::EffectiveParameters(c, g_verbose).c_str());
     std::fflush(stdout);
   }
   return c;
@@ -504,7 +507,7 @@ int Validate(const std::string& case_path, const std::vector<std::string>& overr
   const panto::Case c = panto::LoadCase(case_path, overrides);
   panto::ValidateRunInputs(c);  // the files the case names, as `run` reads them
   if (!quiet) {
-    std::printf("effective parameters:\n%s", c.effective.c_str());
+    std::printf("effective parameters:\n%s", panto::EffectiveParameters(c, g_verbose).c_str());
     if (c.options.windowed()) PrintThreads(0);
   }
   std::printf("%s: valid\n", c.source.c_str());
@@ -626,6 +629,7 @@ int main(int argc, char** argv) {
       ->check(case_file);
   run->add_option("--out,-o", out_dir, "Run directory (default: out/<case name>)");
   run->add_option("--set,-s", overrides, "Override a key: --set run.speed_mps=116.67")->take_all();
+  run->add_flag("--verbose,-v", g_verbose, "Print every key's effective value");
   run->add_flag("--quiet,-q", quiet, "Print only the brief report");
   std::string resume_dir;
   run->add_option("--resume", resume_dir,
@@ -639,6 +643,7 @@ int main(int argc, char** argv) {
       ->check(case_file);
   track->add_option("--out,-o", out_dir, "Output directory (default: out/<case name>_track)");
   track->add_option("--set,-s", overrides, "Override a key")->take_all();
+  track->add_flag("--verbose,-v", g_verbose, "Print every key's effective value");
   track->add_flag("--quiet,-q", quiet, "Print only the brief report");
 
   auto* tunnel = app.add_subcommand("tunnel", "Run the 1D train-tunnel flow alone");
@@ -647,6 +652,7 @@ int main(int argc, char** argv) {
       ->check(case_file);
   tunnel->add_option("--out,-o", out_dir, "Output directory (default: out/<case name>_tunnel)");
   tunnel->add_option("--set,-s", overrides, "Override a key")->take_all();
+  tunnel->add_flag("--verbose,-v", g_verbose, "Print every key's effective value");
   tunnel->add_flag("--quiet,-q", quiet, "Print only the brief report");
 
   auto* flow = app.add_subcommand("flow", "Run a 2D flow case alone (forces, probes, fields)");
@@ -664,6 +670,7 @@ int main(int argc, char** argv) {
       ->check(CLI::ExistingFile);
   excite->add_option("--out,-o", out_dir, "Output directory (default: out/<case name>_excite)");
   excite->add_option("--set,-s", overrides, "Override a key")->take_all();
+  excite->add_flag("--verbose,-v", g_verbose, "Print every key's effective value");
   excite->add_flag("--quiet,-q", quiet, "Print only the brief report");
 
   auto* rom = app.add_subcommand("rom", "Aerodynamic surrogates: fit, inspect, check");
@@ -758,6 +765,7 @@ int main(int argc, char** argv) {
       ->required()
       ->check(case_file);
   validate->add_option("--set,-s", overrides, "Override a key")->take_all();
+  validate->add_flag("--verbose,-v", g_verbose, "Print every key's effective value");
   validate->add_flag("--quiet,-q", quiet, "Print only the verdict");
 
   auto* verify =

@@ -253,6 +253,44 @@ Case LoadCase(const std::string& path, const std::vector<std::string>& overrides
   return c;
 }
 
+std::string EffectiveParameters(const Case& c, bool all) {
+  // A schema's "default" is its field's value when bound: the defaults come from a schema
+  // bound to default options, the values from one bound to the case's.
+  CaseOptions options = c.options, defaults;
+  KeySchema schema, default_schema;
+  BindKeys(schema, &options);
+  BindKeys(default_schema, &defaults);
+  std::vector<std::string> overridden;
+  for (const auto& o : c.overrides) {
+    std::string key = o.substr(0, o.find('=')), base;
+    size_t index = 0;
+    if (SplitElementKey(key, &base, &index)) key = base;
+    overridden.push_back(key);
+  }
+  size_t width = 0;
+  for (const auto& k : schema.Keys()) width = std::max(width, k.name.size());
+  std::string out;
+  size_t shown = 0;
+  const auto& keys = schema.Keys();
+  for (size_t i = 0; i < keys.size(); ++i) {
+    const KeyInfo& k = keys[i];
+    const std::string value = schema.Current(k.name);
+    const bool set = std::find(overridden.begin(), overridden.end(), k.name) != overridden.end();
+    if (!all && !set && value == default_schema.Keys()[i].default_text) continue;
+    std::string line = "  " + k.name;
+    line.resize(width + 3, ' ');
+    line += "= " + value;
+    if (!k.unit.empty() && k.unit != "-") line += " " + k.unit;
+    if (set) line += "   (--set)";
+    out += line + "\n";
+    ++shown;
+  }
+  if (!all)
+    out += "  (" + std::to_string(schema.Keys().size() - shown) +
+           " more keys at their defaults: --verbose lists every key)\n";
+  return out;
+}
+
 std::vector<KeyInfo> CaseKeys() {
   CaseOptions defaults;
   KeySchema schema;

@@ -311,6 +311,16 @@ else
   echo "FAIL case_by_name: panto cases / panto run NAME"; failures=$((failures + 1))
 fi
 
+# The effective parameters: the case's own choices and the overrides, marked; --verbose: all.
+out=$("$panto" validate "$src/data/cases/paper_tunnel_360.yaml" --set run.speed_mps=110)
+if echo "$out" | grep -q "run.inflow .*= tunnel$" && echo "$out" | grep -q "run.speed_mps .*= 110 m/s   (--set)" &&
+   ! echo "$out" | grep -q "catenary.exponent" &&
+   "$panto" validate "$src/data/cases/paper_tunnel_360.yaml" --verbose | grep -q "catenary.exponent"; then
+  echo "ok   effective_parameters: the case's choices, the overrides marked, --verbose all"; passes=$((passes + 1))
+else
+  echo "FAIL effective_parameters: $out"; failures=$((failures + 1))
+fi
+
 # Bare panto: the commands, exit 0.
 "$panto" >"$work/stdout" 2>"$work/stderr"
 rc=$?

@@ -1,6 +1,6 @@
 #!/usr/bin/env bash
-# panto chooses the OpenMP wait for the user (core/threads.h): without a choice of theirs it
-# re-executes itself with GOMP_SPINCOUNT=10000, which the OpenMP runtime then reports
+# panto chooses the OpenMP wait for the user (core/threads.h): without a choice of theirs the
+# commands that can run the flow re-execute themselves with GOMP_SPINCOUNT=10000, which the OpenMP runtime then reports
 # (OMP_DISPLAY_ENV=VERBOSE prints every runtime's settings as it starts); a choice of theirs is
 # kept; and the effective parameters say which, with the thread count and where it came from.
 # Usage: test_threads.sh PANTO SOURCE_DIR
@@ -14,10 +14,16 @@ clean=(env -u OMP_WAIT_POLICY -u GOMP_SPINCOUNT -u KMP_BLOCKTIME -u PANTO_SET_WA
        -u OMP_NUM_THREADS)
 
 # One thread: panto's choice does not depend on what else runs (ctest runs tests side by side).
-out=$("${clean[@]}" OMP_NUM_THREADS=1 OMP_DISPLAY_ENV=VERBOSE "$panto" validate "$case_file" --quiet 2>&1)
+# A command that can run the flow (here `verify --list`, which runs nothing) re-executes; the
+# others (`validate`) have no parallel loop to wait in and start once.
+out=$("${clean[@]}" OMP_NUM_THREADS=1 OMP_DISPLAY_ENV=VERBOSE "$panto" verify --list 2>&1)
 last=$(echo "$out" | grep "GOMP_SPINCOUNT = " | tail -n 1)
 [ "$last" = "  GOMP_SPINCOUNT = '10000'" ] || fail "panto's default: the runtime reports '$last', not 10000"
 echo "ok   default: the re-executed runtime spins $last"
+out=$("${clean[@]}" OMP_NUM_THREADS=1 OMP_DISPLAY_ENV=VERBOSE "$panto" validate "$case_file" --quiet 2>&1)
+[ "$(echo "$out" | grep -c "OPENMP DISPLAY ENVIRONMENT BEGIN")" = 1 ] ||
+  fail "validate started the OpenMP runtime more than once (re-executed)"
+echo "ok   validate starts once"
 
 out=$("${clean[@]}" GOMP_SPINCOUNT=5000 OMP_DISPLAY_ENV=VERBOSE "$panto" validate "$case_file" --quiet 2>&1)
 blocks=$(echo "$out" | grep -c "OPENMP DISPLAY ENVIRONMENT BEGIN")

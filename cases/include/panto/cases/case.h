@@ -102,6 +102,11 @@ std::vector<std::pair<std::string, std::string>> BuiltInCases();
 // The name of the built-in default case (data/cases/<name>.yaml).
 inline constexpr const char* kDefaultCase = "open_air_360_quasi_steady";
 
+// The effective parameters to print before a run: the keys whose value differs from its
+// default (what the case and its includes chose), each overridden one marked "(--set)";
+// `all`: every key. One "  key = value unit" line each.
+std::string EffectiveParameters(const Case& c, bool all);
+
 // Every key of a `panto run` case and of a flow case (`panto keys`).
 std::vector<KeyInfo> CaseKeys();
 std::vector<KeyInfo> FlowCaseKeys();
