@@ -364,6 +364,7 @@ CalibrationResult Calibrate(const CalibrationSpec& spec, const CalibrationOption
   const auto& first = evaluator.At(scaling.ToU(start));
   r.chi_square_start = first.chi_square;
   r.global_method = NameOf(GlobalMethodNames(), spec.global);
+  r.chi_square_global = r.chi_square_start;  // no global stage: where the finish starts
   if (spec.global != GlobalMethod::kNone) RunGlobalStage(spec, options, &evaluator, &r);
   if (!std::isfinite(evaluator.best_chi_square())) {
     r.status = "failed";
