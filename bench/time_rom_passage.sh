@@ -7,7 +7,13 @@
 # faster than the full order's 35 min. With a campaign folder it also times `panto rom fit` of
 # its snapshots (target: under 60 s on 2 cores).
 #
+# The surrogate's shedding lines (100-400 Hz) make CVODE's Adams method take 10-30 steps a
+# period at orders 7-9, so its step count depends on the tolerance only weakly. The surrogate
+# is also timed at the looser tolerances in LOOSE (rel_tol/abs_tol pairs), with how far its
+# contact-force and displacement statistics move from the case's own 1e-8/1e-10.
+#
 # Usage: bash bench/time_rom_passage.sh [ROUNDS [CAMPAIGN_DIR]]
+#        LOOSE="1e-6/1e-8 1e-4/1e-8" bash bench/time_rom_passage.sh   (the default LOOSE)
 set -eu
 here=$(cd "$(dirname "$0")/.." && pwd)
 rounds=${1:-5}
@@ -16,29 +22,46 @@ panto=$here/build/apps/panto
 out=$(mktemp -d)
 trap 'rm -rf "$out"' EXIT
 [ -x "$panto" ] || { echo "build first: bash scripts/build.sh" >&2; exit 1; }
+loose=${LOOSE:-1e-6/1e-8 1e-4/1e-8}
+variants="rom quasi_steady"
+for tol in $loose; do variants+=" rom@$tol"; done
 for r in $(seq 1 "$rounds"); do
-  for model in rom quasi_steady; do
+  for variant in $variants; do
+    model=${variant%@*}
+    tolerances=()
+    if [ "$variant" != "$model" ]; then
+      tol=${variant#*@}
+      tolerances=(--set "run.rel_tol=${tol%/*}" --set "run.abs_tol=${tol#*/}")
+    fi
+    dir="$out/${variant//[@\/]/_}"
     start=$(date +%s.%N)
-    "$panto" run "$here/data/cases/coupled_tunnel_360.yaml" --quiet --out "$out/$model" \
-      --set run.aero_model=$model --set output.figures=false >/dev/null 2>&1
+    "$panto" run "$here/data/cases/coupled_tunnel_360.yaml" --quiet --out "$dir" \
+      --set run.aero_model=$model --set output.figures=false "${tolerances[@]}" >/dev/null 2>&1
     end=$(date +%s.%N)
-    python3 - "$out/$model/summary.json" "$start" "$end" "$model" >>"$out/rows" <<'PY'
+    python3 - "$dir/summary.json" "$start" "$end" "$variant" >>"$out/rows" <<'PY'
 import json, sys
 s = json.load(open(sys.argv[1]))
+st = s["signals"]
 print(sys.argv[4], s["wall_time_s"], float(sys.argv[3]) - float(sys.argv[2]),
-      s["coupling"]["integrator_steps"])
+      s["coupling"]["integrator_steps"], st["contact_force"]["mean"], st["contact_force"]["std"],
+      st["contact_force"]["max"], st["strip_displacement"]["std"])
 PY
   done
 done
-python3 - "$out/rows" <<'PY'
+python3 - "$out/rows" $variants <<'PY'
 import statistics, sys
 rows = [l.split() for l in open(sys.argv[1])]
-for model in ("rom", "quasi_steady"):
-    r = [x for x in rows if x[0] == model]
+reference = next(x for x in rows if x[0] == "rom")
+for variant in sys.argv[2:]:
+    r = [x for x in rows if x[0] == variant]
     passage = [float(x[1]) for x in r]; whole = [float(x[2]) for x in r]
-    print(f"{model:13s} passage {statistics.median(passage):.3f} s (median of {len(r)}: "
-          f"{min(passage):.3f}-{max(passage):.3f}), whole command {statistics.median(whole):.2f} s, "
-          f"{r[0][3]} integrator steps")
+    line = (f"{variant:20s} passage {statistics.median(passage):.3f} s (median of {len(r)}: "
+            f"{min(passage):.3f}-{max(passage):.3f}), whole command {statistics.median(whole):.2f} s, "
+            f"{r[0][3]} integrator steps")
+    if variant.startswith("rom@"):
+        moved = max(abs(float(a) / float(b) - 1) for a, b in zip(r[0][4:], reference[4:]))
+        line += f"; contact force mean/std/max and displacement std within {moved:.1e} of rom's"
+    print(line)
 rom = statistics.median(float(x[1]) for x in rows if x[0] == "rom")
 print(f"full order's 35 min / surrogate's passage: {35 * 60 / rom:.3g} (target >= 1e4); "
       f"surrogate <= 0.2 s: {'yes' if rom <= 0.2 else 'NO'}")

@@ -30,6 +30,8 @@ add_library(panto_fullorder
   flow/src/cfd_aero.cc
   flow/src/gmsh_mesh.cc
   flow/src/flow_solver.cc
+  flow/src/block_sparse_lu.cc
+  flow/src/flow_direct.cc
   flow/src/flow_residual.cc
   flow/src/flow_time.cc
   flow/src/flow_turbulence.cc

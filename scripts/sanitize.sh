@@ -24,4 +24,15 @@ export LSAN_OPTIONS="suppressions=$PWD/scripts/sanitize.supp:print_suppressions=
 # suppressed by; keep them loaded.
 export OMPI_MCA_mca_base_component_disable_dlclose=1
 export UBSAN_OPTIONS="print_stacktrace=1:halt_on_error=1"
-ctest --test-dir build-asan -LE 'long|bitwise' --output-on-failure -j"$(nproc)" --timeout 3000 "$@"
+# OpenMPI's libraries keep no frame pointers, so the fast unwinder stops at the first frame of
+# an allocation made inside MPI_Init and the suppressions above cannot see the library: the
+# 2-rank test unwinds every allocation in full (slower, so only there). Every block it then
+# reports at exit was allocated inside OpenMPI (docs/verification.md).
+status=0
+ctest --test-dir build-asan -LE 'long|bitwise' -E 'cli.sweep_mpi' --output-on-failure \
+  -j"$(nproc)" --timeout 3000 "$@" || status=1
+if [ $# -eq 0 ]; then
+  ASAN_OPTIONS="$ASAN_OPTIONS:fast_unwind_on_malloc=0:malloc_context_size=30" \
+    ctest --test-dir build-asan -R 'cli.sweep_mpi' --output-on-failure --timeout 3000 || status=1
+fi
+exit $status

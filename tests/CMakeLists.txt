@@ -128,7 +128,8 @@ panto_gtest(flow_tests
   flow/test_flow_moving.cc
   flow/test_flow_panhead.cc
   flow/test_wall_distance.cc
-  flow/test_turbulence.cc)
+  flow/test_turbulence.cc
+  flow/test_preconditioner.cc)
 
 # Published benchmarks of the flow solver: minutes each, label `long` (not in the default suite).
 add_executable(flow_benchmark_tests flow/test_flow_benchmarks.cc)

@@ -4,12 +4,14 @@
 # TMR's grid-converged SA values: skin friction 0.0027055 at x = 0.97 m, drag coefficient
 # 0.002856 on the plate's length (docs/verification.md).
 #
-#   panto flow data/cases/flow_flat_plate_sa.yaml --out out/flat_plate
+#   panto flow data/cases/flow_flat_plate_sa.yaml --out out/flat_plate     (about 5 min)
 #
-# The flow is marched towards its steady state in time; summary.json reports
-# skin_friction_at_x0_97, drag_coefficient, the plate's y+ and the residual's drop. Finer
-# meshes of the refinement ladder (scripts/flat_plate_ladder.sh) are chosen with --set:
-#   --set flow.mesh.flat_plate.cells_plate=144 --set flow.mesh.flat_plate.cells_upstream=36 ...
+# The flow is marched to its steady state in twenty steps of 0.05 s (each 1.7 plate lengths
+# of flow), Newton-Krylov preconditioned with the factorised first-order operator: the
+# residual falls seven orders. summary.json reports skin_friction_at_x0_97, drag_coefficient,
+# the plate's y+ and the residual's first and last norms. This mesh is the middle one of the
+# refinement ladder (scripts/flat_plate_ladder.sh: 1.5 times coarser and finer, chosen with
+# --set flow.mesh.flat_plate.*; docs/verification.md has its table).
 flow:
   mesh:
     source: flat_plate
@@ -39,16 +41,19 @@ flow:
     limiter: none                 # smooth flow
   time:
     scheme: bdf2_dual_time
-    # Marching towards the steady state in time: LU-SGS diverges above a pseudo CFL of about
-    # 5 on the 2 um wall cells, and 0.5 s (15 flow-through times) is not yet steady
-    # (docs/verification.md has where it stands).
-    dt_s: 2.0e-3
-    end_time_s: 0.5
-    pseudo_cfl: 5
-    max_inner: 20
+    # LU-SGS, as sweep or as preconditioner, does not converge the 2 um wall cells' steps
+    # (aspect ratios above 1e4); the assembled operator does (docs/design_notes.md). The pseudo
+    # CFL sets the preconditioner's (and nu~'s) local time step.
+    preconditioner: sparse_lu
+    inner_solver: newton_krylov
+    krylov_dimension: 30
+    dt_s: 0.05
+    end_time_s: 1.0
+    pseudo_cfl: 30
+    max_inner: 10
     inner_tolerance: 1.0e-3
   output:
     force_groups: [plate]
     reference_length_m: 2         # the drag coefficient on the plate's length
-    statistics_start_s: 0.499     # the final state
+    statistics_start_s: 0.99      # the final state
     skin_friction_x_m: [0.97]

@@ -159,6 +159,7 @@ expect_bad flow_turbulence_model "flow.turbulence.model = 'foo': must be one of 
 expect_bad flow_turbulence_rk3 "needs flow.time.scheme bdf2_dual_time" flow "$plate" --set flow.time.scheme=rk3
 expect_bad flow_turbulence_inviscid "needs a viscous gas" flow "$plate" --set flow.gas.viscosity_pa_s=0
 expect_bad flow_plate_first_cell "flow.mesh.flat_plate.first_cell_m = 0.1: must be below" flow "$plate" --set flow.mesh.flat_plate.first_cell_m=0.1
+expect_bad flow_preconditioner "flow.time.preconditioner = 'ilu': must be one of lu_sgs, sparse_lu" flow "$plate" --set flow.time.preconditioner=ilu
 expect_bad flow_skin_friction_station "skin_friction_x_m: x = 5 m lies outside" flow "$plate" --set "flow.output.skin_friction_x_m=[5]"
 
 # The panhead: bad geometry, motion and tunnel inflow (a coarse mesh: these fail before running).

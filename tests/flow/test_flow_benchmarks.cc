@@ -170,3 +170,49 @@ TEST(FlowBenchmark, PanheadForcesAreIndependentOfTheReynoldsNumber) {
 
 }  // namespace
 }  // namespace panto::flow
+
+namespace panto::flow {
+namespace {
+
+// The laminar flat plate against Blasius: data/cases/flow_flat_plate_sa.yaml without its
+// turbulence model (M 0.2, Re 5e6 per metre, 7680 cells, the first 2 um high), marched by
+// Newton-Krylov preconditioned with the factorised operator (flow.time.preconditioner:
+// sparse_lu) in ten steps of 0.1 s, the residual down seven orders. Skin friction 0.664 /
+// sqrt(Re_x) and the plate's drag coefficient 1.328 / sqrt(Re_L), each within 1 %. About two
+// minutes.
+TEST(FlowBenchmark, LaminarFlatPlateMatchesBlasius) {
+  const std::vector<std::string> overrides = {"flow.turbulence.model=none",
+                                              "flow.time.preconditioner=sparse_lu",
+                                              "flow.time.inner_solver=newton_krylov",
+                                              "flow.time.krylov_dimension=30",
+                                              "flow.time.pseudo_cfl=1000",
+                                              "flow.time.dt_s=0.1",
+                                              "flow.time.end_time_s=1.0",
+                                              "flow.time.max_inner=10",
+                                              "flow.output.statistics_start_s=0.99",
+                                              "flow.output.skin_friction_x_m=[0.25,0.5,0.97,1.5]"};
+  const FlowCase c =
+      LoadFlowCase(PANTO_SOURCE_DIR "/data/cases/flow_flat_plate_sa.yaml", overrides);
+  const auto dir = std::filesystem::temp_directory_path() / "panto_blasius_plate";
+  const FlowRunResult r = RunFlowCase(c, dir.string(), false);
+  ASSERT_TRUE(r.ok()) << r.summary.outcome.failure;
+  const double re_per_m = 5e6;
+  std::printf("laminar flat plate: %d cells, residual %.4g -> %.4g, %.1f s wall\n", r.summary.cells,
+              r.summary.residual_norm_first, r.summary.residual_norm_last, r.summary.wall_time_s);
+  EXPECT_LT(r.summary.residual_norm_last, 1e-5 * r.summary.residual_norm_first);
+  ASSERT_EQ(r.summary.skin_friction.size(), 4u);
+  for (const auto& [x, cf] : r.summary.skin_friction) {
+    const double blasius = 0.664 / std::sqrt(re_per_m * x);
+    std::printf("cf at x = %.2f m: %.6f, Blasius %.6f: %+.2f %% (tolerance 1 %%)\n", x, cf, blasius,
+                100 * (cf / blasius - 1));
+    EXPECT_NEAR(cf / blasius, 1.0, 0.01) << "x = " << x;
+  }
+  const double cd = r.summary.drag_coefficient, blasius_cd = 1.328 / std::sqrt(re_per_m * 2.0);
+  std::printf("drag coefficient %.6f, Blasius %.6f: %+.2f %% (tolerance 1 %%)\n", cd, blasius_cd,
+              100 * (cd / blasius_cd - 1));
+  EXPECT_NEAR(cd / blasius_cd, 1.0, 0.01);
+  std::filesystem::remove_all(dir);
+}
+
+}  // namespace
+}  // namespace panto::flow

@@ -114,6 +114,10 @@ void BindKeys(KeySchema& schema, FlowCaseOptions* o) {
   schema.Choice("flow.time.inner_solver", &t->inner_solver, InnerSolverNames(),
                 "dual time's inner solver: lu_sgs (one sweep per iteration) or newton_krylov "
                 "(Newton steps solved by GMRES preconditioned with LU-SGS)");
+  schema.Choice("flow.time.preconditioner", &t->preconditioner, PreconditionerNames(),
+                "how each inner update (and each GMRES vector) inverts the first-order implicit "
+                "operator: lu_sgs (one matrix-free sweep) or sparse_lu (the operator assembled "
+                "and factorised exactly: for wall layers of stretched cells)");
   schema.Integer("flow.time.krylov_dimension", &t->krylov_dimension, Range::AtLeast(1),
                  "newton_krylov: GMRES vectors (residual evaluations) per Newton step");
   schema.Real("flow.time.krylov_tolerance", &t->krylov_tolerance, "", Range{0, 1, true, true},

@@ -15,6 +15,7 @@
 #include "panto/core/threads.h"
 
 #include "flow_kernels.h"
+#include "panto/flow/block_sparse_lu.h"
 
 namespace panto::flow {
 using namespace kernels;
@@ -35,6 +36,12 @@ const EnumNames<TimeScheme>& TimeSchemeNames() {
 const EnumNames<InnerSolver>& InnerSolverNames() {
   static const EnumNames<InnerSolver> names = {{InnerSolver::kLuSgs, "lu_sgs"},
                                                {InnerSolver::kNewtonKrylov, "newton_krylov"}};
+  return names;
+}
+
+const EnumNames<Preconditioner>& PreconditionerNames() {
+  static const EnumNames<Preconditioner> names = {{Preconditioner::kLuSgs, "lu_sgs"},
+                                                  {Preconditioner::kSparseLu, "sparse_lu"}};
   return names;
 }
 
@@ -86,6 +93,10 @@ bool FlowOptions::IsValid(std::string* error) const {
   }
   return true;
 }
+
+FlowSolver::~FlowSolver() = default;
+FlowSolver::FlowSolver(FlowSolver&&) noexcept = default;
+FlowSolver& FlowSolver::operator=(FlowSolver&&) noexcept = default;
 
 FlowSolver::FlowSolver(const Mesh& mesh, const FlowOptions& options,
                        std::vector<BoundaryCondition> bcs)

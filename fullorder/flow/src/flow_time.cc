@@ -285,7 +285,7 @@ void FlowSolver::NewtonKrylovUpdate(double t_new, double linear_tolerance) {
       stage_rhs_.col(c) = beta * vj.col(c).cwiseQuotient(W.col(c));
     });
     Eigen::Matrix4Xd& zj = krylov_z_[j];
-    LuSgsSweep(stage_rhs_, zj);
+    InvertImplicitOperator(stage_rhs_, zj);
     const double z_norm = std::sqrt(sum_cells([&](int c) {
       zj.col(c) /= beta;
       return zj.col(c).cwiseAbs2().dot(inv_scale_sq);
@@ -521,6 +521,10 @@ StepReport FlowSolver::StepDualTime(double dt) {
     }
     if (!nt_ok) return FailStep(iteration, report);
     ComputeSpectralRadii();
+    if (options_.time.preconditioner == Preconditioner::kSparseLu && !FactorizeImplicitOperator()) {
+      report.message = "flow: the implicit operator is singular at t = " + FormatReal(t_new) + " s";
+      return FailStep(iteration, report);
+    }
     if (krylov) {
       // GMRES need not solve the linear system further than the step's own stop asks: half the
       // remaining way to the inner tolerance is enough (an inexact Newton step's forcing term).
@@ -530,7 +534,7 @@ StepReport FlowSolver::StepDualTime(double dt) {
       NewtonKrylovUpdate(t_new, std::max(options_.time.krylov_tolerance, std::min(0.5, needed)));
     } else {
       stage_rhs_ = -residual_;
-      LuSgsSweep(stage_rhs_, du_);
+      InvertImplicitOperator(stage_rhs_, du_);
     }
     if (!ApplyInnerUpdate(&report)) return FailStep(iteration, report);
   }

@@ -168,6 +168,20 @@ double FlowSolver::TurbulenceResidual() {
 }
 
 bool FlowSolver::TurbulenceUpdate(std::string* message) {
+  if (options_.time.preconditioner == Preconditioner::kSparseLu) {
+    if (!SolveTurbulenceDirect()) {
+      *message =
+          "Spalart-Allmaras: nu~'s implicit operator is singular at t = " + FormatReal(time_s_) +
+          " s";
+      return false;
+    }
+  } else {
+    TurbulenceSweep();
+  }
+  return ApplyTurbulenceUpdate(message);
+}
+
+void FlowSolver::TurbulenceSweep() {
   const int colours = num_colours();
   auto off_diagonal = [&](int c, int colour, bool lower) {
     double sum = 0;
@@ -199,6 +213,9 @@ bool FlowSolver::TurbulenceUpdate(std::string* message) {
       }
     }
   }
+}
+
+bool FlowSolver::ApplyTurbulenceUpdate(std::string* message) {
   const bool clip = options_.turbulence.model == TurbulenceModel::kSa;
   const int nc = mesh_.num_cells();
   const double bad = BlockSum(nc, threads_, norm_terms_, [&](int c) {

@@ -6,8 +6,9 @@
 // Venkatakrishnan or Barth-Jespersen limiter, viscous and heat fluxes from face gradients with
 // the usual correction along the line of cell centres.
 // Time: BDF2 in physical time with dual-time inner iterations (local pseudo-time steps, one
-// matrix-free LU-SGS sweep per inner iteration), or explicit SSP Runge-Kutta 3 for
-// verification.
+// matrix-free LU-SGS sweep per inner iteration, or Newton-Krylov; for stretched wall cells the
+// first-order operator assembled and factorised instead of swept), or explicit SSP
+// Runge-Kutta 3 for verification.
 // Parallel: OpenMP over cells and faces. Every loop writes only its own cell or face, sums are
 // taken in a fixed order, and LU-SGS sweeps colour by colour, so results do not depend on the
 // thread count or on scheduling.
@@ -28,6 +29,8 @@
 
 namespace panto::flow {
 
+class BlockSparseLu;  // panto/flow/block_sparse_lu.h
+
 enum class LimiterKind { kNone, kVenkatakrishnan, kBarthJespersen };
 const EnumNames<LimiterKind>& LimiterNames();
 enum class TimeScheme { kDualTimeBdf2, kExplicitRk3 };
@@ -36,6 +39,11 @@ const EnumNames<TimeScheme>& TimeSchemeNames();
 // system is solved by flexible GMRES preconditioned with LU-SGS.
 enum class InnerSolver { kLuSgs, kNewtonKrylov };
 const EnumNames<InnerSolver>& InnerSolverNames();
+// How an inner update (and each GMRES vector) inverts the first-order implicit operator: one
+// matrix-free LU-SGS sweep, or the operator assembled and factorised exactly (Eigen's
+// SparseLU), which wall layers of cells a thousand times longer than high need.
+enum class Preconditioner { kLuSgs, kSparseLu };
+const EnumNames<Preconditioner>& PreconditionerNames();
 enum class BoundaryKind { kFarfield, kInflow, kOutflow, kWall, kSlip, kSymmetry };
 const EnumNames<BoundaryKind>& BoundaryKindNames();
 
@@ -63,6 +71,7 @@ struct TimeOptions {
   double inner_tolerance = 1e-3;   // drop of the unsteady residual that ends a step, in (0, 1)
   bool extrapolate_guess = false;  // start inner iterations from U^n + (U^n - U^n-1) dt/dt_old
   InnerSolver inner_solver = InnerSolver::kLuSgs;
+  Preconditioner preconditioner = Preconditioner::kLuSgs;
   int krylov_dimension = 10;      // Newton-Krylov: GMRES vectors per Newton step, >= 1
   double krylov_tolerance = 0.1;  // Newton-Krylov: linear residual drop per Newton step (or
                                   // less, when half of it reaches the inner tolerance)
@@ -129,6 +138,9 @@ class FlowSolver {
   // panto::Error if the options are invalid, a group of the mesh has no boundary condition, a
   // condition names a group the mesh lacks, or a condition that needs a state has none.
   FlowSolver(const Mesh& mesh, const FlowOptions& options, std::vector<BoundaryCondition> bcs);
+  ~FlowSolver();
+  FlowSolver(FlowSolver&&) noexcept;
+  FlowSolver& operator=(FlowSolver&&) noexcept;
 
   // Sets the state from primitive values at the cell centroids, at time t0.
   void Initialize(const StateFunction& primitive, double t0_s = 0.0);
@@ -216,6 +228,15 @@ class FlowSolver {
   // F(u) = R(u) + the BDF2 time derivative times the area, at t (weights in bdf2_).
   void UnsteadyResidual(const Eigen::Matrix4Xd& u, double t, Eigen::Matrix4Xd& r);
   void LuSgsSweep(const Eigen::Matrix4Xd& rhs, Eigen::Matrix4Xd& du);
+  // The first-order implicit operator that LU-SGS inverts approximately, assembled from the
+  // current spectral radii and state and factorised (flow_direct.cc); false if singular.
+  bool FactorizeImplicitOperator();
+  Eigen::Matrix4d BoundaryJacobian(int face) const;  // of the flux through a boundary face
+  // du = M^-1 rhs: LU-SGS's sweep, or the factorised operator's exact solve.
+  void InvertImplicitOperator(const Eigen::Matrix4Xd& rhs, Eigen::Matrix4Xd& du);
+  // nu~'s implicit system (its sweep's coefficients) assembled, factorised and solved for
+  // nt_du_; false if singular.
+  bool SolveTurbulenceDirect();
   // Sets du_ from residual_ = F(u_); GMRES stops at a drop of linear_tolerance.
   void NewtonKrylovUpdate(double t_new, double linear_tolerance);
   // GMRES's Givens rotations on Hessenberg column j; true when the least-squares residual is
@@ -256,9 +277,12 @@ class FlowSolver {
   // nu~'s unsteady residual at the last evaluation's state and time, with the implicit
   // coefficients of its sweep; returns its norm (scaled like UnsteadyNorm's).
   double TurbulenceResidual();
-  // One sweep and the update of nu~ (clipped at 0 for SA); false, with `message` naming the
-  // cell, if nu~ is no longer finite.
+  // One sweep (or, with the sparse_lu preconditioner, the exact solve of the sweep's system)
+  // and the update of nu~ (clipped at 0 for SA); false, with `message` naming the cell, if
+  // nu~ is no longer finite or its operator is singular.
   bool TurbulenceUpdate(std::string* message);
+  void TurbulenceSweep();                            // nt_du_ by one symmetric sweep
+  bool ApplyTurbulenceUpdate(std::string* message);  // nu~ += nt_du_, clipped, checked
   double UnsteadyNorm(const Eigen::Matrix4Xd& r) const;
   bool CheckPhysical(const Eigen::Matrix4Xd& u, std::string* message) const;
 
@@ -305,6 +329,8 @@ class FlowSolver {
   std::vector<Vec2> force_p_, force_v_;     // per boundary face
   mutable std::vector<double> norm_terms_;  // partial sums of blocks of cells (BlockSum)
   std::vector<int> colour_cells_, colour_start_, colour_of_;
+  // preconditioner: sparse_lu, made at the first use: the mean flow's and nu~'s operators.
+  std::unique_ptr<BlockSparseLu> mean_lu_, nt_lu_;
   bool evaluated_current_ = false;  // residual_ is R(u_) at time_s_
   State limiter_scale_sq_;
 

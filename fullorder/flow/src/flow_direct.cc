@@ -1,0 +1,168 @@
+// The first-order implicit operators assembled and factorised exactly (flow.time.
+// preconditioner: sparse_lu): the mean flow's, which LU-SGS inverts one sweep at a time, and
+// nu~'s, which its symmetric Gauss-Seidel sweeps do. The operators are LU-SGS's own, entry for
+// entry for nu~; the mean flow's is its first-order Roe linearisation, which LU-SGS's
+// Rusanov form approximates.
+#include <algorithm>
+
+#include <cmath>
+
+#include "flow_kernels.h"
+#include "panto/core/error.h"
+#include "panto/flow/block_sparse_lu.h"
+
+namespace panto::flow {
+
+Eigen::Matrix4d FlowSolver::BoundaryJacobian(int fi) const {
+  // d(flux out through boundary face fi)/d(its cell's conservative state), first order:
+  //  - walls, slip walls and symmetry planes: only the pressure crosses, and a no-slip wall
+  //    adds its viscous stress (thin layer, over the centre's distance to the face) and, when
+  //    isothermal, its heat flux;
+  //  - the far field, inflow and outflow: a Roe flux against the boundary state held fixed,
+  //    the characteristic form their conditions take.
+  const GasOptions& gas = options_.gas;
+  const double gamma = gas.gamma, g1 = gamma - 1, rgas = gas.gas_constant_j_per_kg_k;
+  const Face& f = mesh_.face(fi);
+  const int c = f.left;
+  const BoundaryCondition& bc = bc_[f.group];
+  const State u = u_.col(c), w = w_.col(c);
+  const Vec2 n = f.normal;
+  const double vn = grid_flux_[fi] / f.length;
+  Eigen::Matrix4d a = Eigen::Matrix4d::Zero();
+  const bool wall = bc.kind == BoundaryKind::kWall;
+  if (wall || bc.kind == BoundaryKind::kSlip || bc.kind == BoundaryKind::kSymmetry) {
+    const Eigen::RowVector4d dp(0.5 * g1 * (w[1] * w[1] + w[2] * w[2]), -g1 * w[1], -g1 * w[2], g1);
+    a.row(1) = n.x() * dp;
+    a.row(2) = n.y() * dp;
+    a.row(3) = vn * dp;
+    if (wall && gas.viscous()) {
+      const double mu = gas.Viscosity(w[3] / (w[0] * rgas));
+      const double g = 1.0 / (w[0] * centre_distance_[fi]);
+      a.block<2, 2>(1, 1) += mu * g * (Eigen::Matrix2d::Identity() + n * n.transpose() / 3);
+      if (bc.wall_temperature_k > 0) a(3, 3) += gamma * mu / gas.prandtl * g;
+    }
+  } else {
+    const State wb = boundary_w_.col(fi - mesh_.num_interior_faces());
+    const bool low_mach = options_.numerics.low_mach_fix;
+    const State f0 = kernels::RoeFlux(w, wb, n, gamma, low_mach, vn);
+    const ReferenceOptions& ref = options_.reference;
+    const double c0 = ref.sound_speed_mps, rho0 = ref.density_kg_m3;
+    const State scale(rho0, rho0 * c0, rho0 * c0, rho0 * c0 * c0);
+    for (int j = 0; j < 4; ++j) {
+      const double eps = 1e-7 * std::max(std::abs(u[j]), scale[j]);
+      State up = u;
+      up[j] += eps;
+      a.col(j) = (kernels::RoeFlux(ToPrimitive(up, gamma), wb, n, gamma, low_mach, vn) - f0) / eps;
+    }
+  }
+  return a * f.length;
+}
+
+bool FlowSolver::FactorizeImplicitOperator() {
+  // M du = rhs, the first-order linearisation of the spatial residual plus the time terms:
+  //  - each interior face's first-order Roe flux (Rieper's low-Mach scaling, the grid's motion
+  //    included) differentiated by difference quotients with respect to both cells' states:
+  //    LU-SGS's Rusanov form would put the sound speed's dissipation on the boundary layer's
+  //    shear waves, a hundred times Roe's there, and such an operator preconditions the
+  //    second-order residual poorly;
+  //  - the viscous fluxes in their thin-layer form (momentum mu/d (I + n n^T / 3), energy
+  //    gamma (mu/Pr + mu_t/Pr_t) / d, per unit of the conservative variables);
+  //  - boundary faces linearised about their cell (BoundaryJacobian), the local pseudo-time
+  //    step and BDF2's term on the diagonal.
+  if (!mean_lu_) mean_lu_ = std::make_unique<BlockSparseLu>(mesh_, 4);
+  BlockSparseLu& m = *mean_lu_;
+  const GasOptions& gas = options_.gas;
+  const double gamma = gas.gamma, rgas = gas.gas_constant_j_per_kg_k;
+  const bool low_mach = options_.numerics.low_mach_fix, viscous = gas.viscous();
+  const bool turbulent = options_.turbulence.active();
+  const double prt = options_.turbulence.prandtl_turbulent;
+  const double inv_cfl = 1.0 / options_.time.pseudo_cfl;
+  const ReferenceOptions& ref = options_.reference;
+  const double c0 = ref.sound_speed_mps, rho0 = ref.density_kg_m3;
+  const State scale(rho0, rho0 * c0, rho0 * c0, rho0 * c0 * c0);
+  const int ni = mesh_.num_interior_faces(), nc = mesh_.num_cells();
+#pragma omp parallel for num_threads(threads_) schedule(static)
+  for (int c = 0; c < nc; ++c) {
+    Eigen::Matrix4d diagonal =
+        (spectral_sum_[c] * inv_cfl + bdf2_.a0 * mesh_.cell_area(c) / bdf2_.dt) *
+        Eigen::Matrix4d::Identity();
+    const int* faces = mesh_.cell_faces_begin(c);
+    const int slot = mesh_.cell_face_slot(c);
+    for (int k = 0; k < mesh_.cell_face_count(c); ++k) {
+      const int fi = faces[k];
+      const Face& f = mesh_.face(fi);
+      if (fi >= ni) {
+        diagonal += BoundaryJacobian(fi);
+        continue;
+      }
+      const bool left = f.left == c;
+      const int other = left ? f.right : f.left;
+      const Vec2 n = left ? f.normal : Vec2(-f.normal);
+      const double vn = (left ? grid_flux_[fi] : -grid_flux_[fi]) / f.length;
+      const State uc = u_.col(c), uo = u_.col(other);
+      const State wc = ToPrimitive(uc, gamma), wo = ToPrimitive(uo, gamma);
+      const State f0 = kernels::RoeFlux(wc, wo, n, gamma, low_mach, vn);
+      Eigen::Matrix4d own, neighbour;
+      for (int j = 0; j < 4; ++j) {
+        const double eps = 1e-7 * std::max(std::abs(uc[j]), scale[j]);
+        State up = uc;
+        up[j] += eps;
+        own.col(j) = (kernels::RoeFlux(ToPrimitive(up, gamma), wo, n, gamma, low_mach, vn) - f0) /
+                     eps * f.length;
+        const double eps_o = 1e-7 * std::max(std::abs(uo[j]), scale[j]);
+        up = uo;
+        up[j] += eps_o;
+        neighbour.col(j) =
+            (kernels::RoeFlux(wc, ToPrimitive(up, gamma), n, gamma, low_mach, vn) - f0) / eps_o *
+            f.length;
+      }
+      if (viscous) {
+        const State w = 0.5 * (wc + wo);
+        const double mu = gas.Viscosity(w[3] / (w[0] * rgas));
+        const double mu_t = turbulent ? 0.5 * (mu_t_[c] + mu_t_[other]) : 0.0;
+        const double d = std::abs((f.from_left - f.from_right).dot(f.normal));
+        const double g = f.length / (w[0] * d);
+        Eigen::Matrix4d v = Eigen::Matrix4d::Zero();
+        v.block<2, 2>(1, 1) =
+            (mu + mu_t) * g * (Eigen::Matrix2d::Identity() + n * n.transpose() / 3);
+        v(3, 3) = gamma * (mu / gas.prandtl + mu_t / prt) * g;
+        own += v;
+        neighbour -= v;
+      }
+      diagonal += own;
+      for (int i = 0; i < 4; ++i)
+        for (int j = 0; j < 4; ++j) m.OffDiagonal(slot + k, i, j) = neighbour(i, j);
+    }
+    for (int i = 0; i < 4; ++i)
+      for (int j = 0; j < 4; ++j) m.Diagonal(c, i, j) = diagonal(i, j);
+  }
+  return m.Factorize();
+}
+
+void FlowSolver::InvertImplicitOperator(const Eigen::Matrix4Xd& rhs, Eigen::Matrix4Xd& du) {
+  if (options_.time.preconditioner == Preconditioner::kSparseLu)
+    mean_lu_->Solve(rhs.data(), du.data());
+  else
+    LuSgsSweep(rhs, du);
+}
+
+bool FlowSolver::SolveTurbulenceDirect() {
+  if (!nt_lu_) nt_lu_ = std::make_unique<BlockSparseLu>(mesh_, 1);
+  BlockSparseLu& m = *nt_lu_;
+  const int nc = mesh_.num_cells();
+#pragma omp parallel for num_threads(threads_) schedule(static)
+  for (int c = 0; c < nc; ++c) {
+    m.Diagonal(c, 0, 0) = nt_diagonal_[c];
+    nt_du_[c] = -nt_residual_[c];
+    const int* faces = mesh_.cell_faces_begin(c);
+    const int slot = mesh_.cell_face_slot(c);
+    for (int k = 0; k < mesh_.cell_face_count(c); ++k)
+      if (!mesh_.face(faces[k]).boundary())
+        m.OffDiagonal(slot + k, 0, 0) = nt_off_diagonal_[slot + k];
+  }
+  if (!m.Factorize()) return false;
+  m.Solve(nt_du_.data(), nt_du_.data());
+  return true;
+}
+
+}  // namespace panto::flow

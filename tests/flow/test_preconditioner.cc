@@ -1,0 +1,116 @@
+// The sparse_lu preconditioner (flow.time.preconditioner): the first-order implicit operator
+// assembled in blocks and factorised exactly (panto/flow/block_sparse_lu.h), for the wall
+// layers of stretched cells that LU-SGS's one sweep cannot converge.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <cstdio>
+#include <filesystem>
+#include <random>
+#include <string>
+#include <vector>
+
+#include <Eigen/Dense>
+
+#include "flow_fixture.h"
+#include "panto/cases/flow_run.h"
+#include "panto/flow/block_sparse_lu.h"
+#include "panto/flow/flow_case.h"
+
+namespace panto::flow {
+namespace {
+
+// A random block operator in the mesh's pattern, solved by the factorisation and by a dense LU
+// of the same matrix: the assembly puts every block where it belongs.
+TEST(BlockSparseLu, SolvesLikeADenseFactorisation) {
+  MeshData data = testing::Rectangle(1.0, 1.0, 5, 4, false);
+  testing::SplitHalfTheQuads(data);
+  const Mesh mesh = Mesh::Build(data);
+  const int b = 3, n = b * mesh.num_cells();
+  BlockSparseLu lu(mesh, b);
+  Eigen::MatrixXd dense = Eigen::MatrixXd::Zero(n, n);
+  std::mt19937 rng(3);
+  std::uniform_real_distribution<double> value(-1.0, 1.0);
+  for (int c = 0; c < mesh.num_cells(); ++c) {
+    for (int i = 0; i < b; ++i)
+      for (int j = 0; j < b; ++j) {
+        const double v = value(rng) + (i == j ? 8.0 : 0.0);
+        lu.Diagonal(c, i, j) = v;
+        dense(b * c + i, b * c + j) = v;
+      }
+    const int* faces = mesh.cell_faces_begin(c);
+    for (int k = 0; k < mesh.cell_face_count(c); ++k) {
+      const Face& f = mesh.face(faces[k]);
+      if (f.boundary()) continue;
+      const int other = f.left == c ? f.right : f.left;
+      for (int i = 0; i < b; ++i)
+        for (int j = 0; j < b; ++j) {
+          const double v = value(rng);
+          lu.OffDiagonal(mesh.cell_face_slot(c) + k, i, j) = v;
+          dense(b * c + i, b * other + j) = v;
+        }
+    }
+  }
+  ASSERT_TRUE(lu.Factorize());
+  Eigen::VectorXd rhs(n);
+  for (int i = 0; i < n; ++i) rhs[i] = value(rng);
+  Eigen::VectorXd x(n);
+  lu.Solve(rhs.data(), x.data());
+  const Eigen::VectorXd expected = dense.partialPivLu().solve(rhs);
+  const double error = (x - expected).norm() / expected.norm();
+  std::printf("block sparse LU against dense LU, %d unknowns: relative difference %.2e\n", n,
+              error);
+  EXPECT_LT(error, 1e-12);
+  // In place, as nu~'s solve uses it.
+  lu.Solve(rhs.data(), rhs.data());
+  EXPECT_EQ((rhs - x).norm(), 0.0);
+}
+
+// The laminar flat plate (M 0.2, Re 5e6 per metre) on 720 cells whose first layer is 2 um high
+// against 0.5 mm to 8 cm long: two steps of 0.05 s from the uniform stream by Newton-Krylov,
+// 30 GMRES vectors and at most 10 Newton steps each. Preconditioned by the factorised operator
+// every step reaches the inner tolerance (a residual drop of 1e-3); by LU-SGS neither does.
+FlowRunResult RunCoarsePlate(const std::string& preconditioner) {
+  const std::vector<std::string> overrides = {"flow.turbulence.model=none",
+                                              "flow.mesh.flat_plate.cells_plate=24",
+                                              "flow.mesh.flat_plate.cells_upstream=6",
+                                              "flow.mesh.flat_plate.cells_y=24",
+                                              "flow.time.preconditioner=" + preconditioner,
+                                              "flow.time.inner_solver=newton_krylov",
+                                              "flow.time.krylov_dimension=30",
+                                              "flow.time.pseudo_cfl=1000",
+                                              "flow.time.dt_s=0.05",
+                                              "flow.time.end_time_s=0.1",
+                                              "flow.output.statistics_start_s=0.09",
+                                              "flow.time.max_inner=10",
+                                              "flow.time.threads=1"};
+  const FlowCase c =
+      LoadFlowCase(PANTO_SOURCE_DIR "/data/cases/flow_flat_plate_sa.yaml", overrides);
+  const auto dir = std::filesystem::temp_directory_path() / ("panto_plate_" + preconditioner);
+  FlowRunResult r = RunFlowCase(c, dir.string(), false);
+  std::filesystem::remove_all(dir);
+  return r;
+}
+
+TEST(SparseLuPreconditioner, ConvergesTheStepsOfAStretchedWallLayer) {
+  const FlowRunResult direct = RunCoarsePlate("sparse_lu");
+  const FlowRunResult sweep = RunCoarsePlate("lu_sgs");
+  ASSERT_TRUE(direct.ok()) << direct.summary.outcome.failure;
+  ASSERT_TRUE(sweep.ok()) << sweep.summary.outcome.failure;
+  for (const auto* r : {&direct, &sweep})
+    std::printf(
+        "%s: %zu steps, %d not converged, %.1f Newton steps and %.0f GMRES vectors a "
+        "step, residual %.4g at the last step's start\n",
+        r == &direct ? "sparse_lu" : "lu_sgs", r->summary.steps, r->summary.steps_not_converged,
+        r->summary.inner_iterations_mean, r->summary.krylov_iterations_mean,
+        r->summary.residual_norm_last);
+  EXPECT_EQ(direct.summary.steps, 2u);
+  EXPECT_EQ(direct.summary.steps_not_converged, 0);
+  EXPECT_EQ(sweep.summary.steps_not_converged, 2);
+  // The first step's Newton iteration from the uniform stream leaves the second step a residual
+  // about 30 times smaller than LU-SGS's does (4.5 against 128).
+  EXPECT_LT(direct.summary.residual_norm_last, 0.1 * sweep.summary.residual_norm_last);
+}
+
+}  // namespace
+}  // namespace panto::flow
