@@ -1,10 +1,8 @@
 // The first-order implicit operators assembled and factorised exactly (flow.time.
-// preconditioner: sparse_lu): the mean flow's, which LU-SGS inverts one sweep at a time, and
-// nu~'s, which its symmetric Gauss-Seidel sweeps do. The operators are LU-SGS's own, entry for
-// entry for nu~; the mean flow's is its first-order Roe linearisation, which LU-SGS's
-// Rusanov form approximates.
+// preconditioner: sparse_lu). nu~'s is its sweep's own, entry for entry. The mean flow's is the
+// first-order Roe linearisation that LU-SGS's Rusanov form approximates (docs/design_notes.md,
+// "Stretched wall cells").
 #include <algorithm>
-
 #include <cmath>
 
 #include "flow_kernels.h"
@@ -12,6 +10,32 @@
 #include "panto/flow/block_sparse_lu.h"
 
 namespace panto::flow {
+
+namespace {
+
+// The conservative variables' scales of the reference state: the floor of the difference
+// quotients' steps, so that a zero momentum is still perturbed.
+State ConservativeScale(const ReferenceOptions& ref) {
+  const double c0 = ref.sound_speed_mps, rho0 = ref.density_kg_m3;
+  return {rho0, rho0 * c0, rho0 * c0, rho0 * c0 * c0};
+}
+
+// d flux(u) / du by forward differences, each step 1e-7 of |u_j| or of the scale, whichever
+// is larger; f0 = flux(u).
+template <class Flux>
+Eigen::Matrix4d DifferenceQuotients(const State& u, const State& scale, const State& f0,
+                                    Flux&& flux) {
+  Eigen::Matrix4d d;
+  for (int j = 0; j < 4; ++j) {
+    const double eps = 1e-7 * std::max(std::abs(u[j]), scale[j]);
+    State up = u;
+    up[j] += eps;
+    d.col(j) = (flux(up) - f0) / eps;
+  }
+  return d;
+}
+
+}  // namespace
 
 Eigen::Matrix4d FlowSolver::BoundaryJacobian(int fi) const {
   // d(flux out through boundary face fi)/d(its cell's conservative state), first order:
@@ -45,15 +69,9 @@ Eigen::Matrix4d FlowSolver::BoundaryJacobian(int fi) const {
     const State wb = boundary_w_.col(fi - mesh_.num_interior_faces());
     const bool low_mach = options_.numerics.low_mach_fix;
     const State f0 = kernels::RoeFlux(w, wb, n, gamma, low_mach, vn);
-    const ReferenceOptions& ref = options_.reference;
-    const double c0 = ref.sound_speed_mps, rho0 = ref.density_kg_m3;
-    const State scale(rho0, rho0 * c0, rho0 * c0, rho0 * c0 * c0);
-    for (int j = 0; j < 4; ++j) {
-      const double eps = 1e-7 * std::max(std::abs(u[j]), scale[j]);
-      State up = u;
-      up[j] += eps;
-      a.col(j) = (kernels::RoeFlux(ToPrimitive(up, gamma), wb, n, gamma, low_mach, vn) - f0) / eps;
-    }
+    a = DifferenceQuotients(u, ConservativeScale(options_.reference), f0, [&](const State& up) {
+      return kernels::RoeFlux(ToPrimitive(up, gamma), wb, n, gamma, low_mach, vn);
+    });
   }
   return a * f.length;
 }
@@ -77,9 +95,7 @@ bool FlowSolver::FactorizeImplicitOperator() {
   const bool turbulent = options_.turbulence.active();
   const double prt = options_.turbulence.prandtl_turbulent;
   const double inv_cfl = 1.0 / options_.time.pseudo_cfl;
-  const ReferenceOptions& ref = options_.reference;
-  const double c0 = ref.sound_speed_mps, rho0 = ref.density_kg_m3;
-  const State scale(rho0, rho0 * c0, rho0 * c0, rho0 * c0 * c0);
+  const State scale = ConservativeScale(options_.reference);
   const int ni = mesh_.num_interior_faces(), nc = mesh_.num_cells();
 #pragma omp parallel for num_threads(threads_) schedule(static)
   for (int c = 0; c < nc; ++c) {
@@ -102,20 +118,20 @@ bool FlowSolver::FactorizeImplicitOperator() {
       const State uc = u_.col(c), uo = u_.col(other);
       const State wc = ToPrimitive(uc, gamma), wo = ToPrimitive(uo, gamma);
       const State f0 = kernels::RoeFlux(wc, wo, n, gamma, low_mach, vn);
-      Eigen::Matrix4d own, neighbour;
-      for (int j = 0; j < 4; ++j) {
-        const double eps = 1e-7 * std::max(std::abs(uc[j]), scale[j]);
-        State up = uc;
-        up[j] += eps;
-        own.col(j) = (kernels::RoeFlux(ToPrimitive(up, gamma), wo, n, gamma, low_mach, vn) - f0) /
-                     eps * f.length;
-        const double eps_o = 1e-7 * std::max(std::abs(uo[j]), scale[j]);
-        up = uo;
-        up[j] += eps_o;
-        neighbour.col(j) =
-            (kernels::RoeFlux(wc, ToPrimitive(up, gamma), n, gamma, low_mach, vn) - f0) / eps_o *
-            f.length;
-      }
+      Eigen::Matrix4d own =
+          DifferenceQuotients(uc, scale, f0,
+                              [&](const State& up) {
+                                return kernels::RoeFlux(ToPrimitive(up, gamma), wo, n, gamma,
+                                                        low_mach, vn);
+                              }) *
+          f.length;
+      Eigen::Matrix4d neighbour =
+          DifferenceQuotients(uo, scale, f0,
+                              [&](const State& up) {
+                                return kernels::RoeFlux(wc, ToPrimitive(up, gamma), n, gamma,
+                                                        low_mach, vn);
+                              }) *
+          f.length;
       if (viscous) {
         const State w = 0.5 * (wc + wo);
         const double mu = gas.Viscosity(w[3] / (w[0] * rgas));

@@ -54,23 +54,6 @@ inline State EulerFluxConservative(const State& u, const Vec2& n, double gamma) 
   return {u[0] * un, u[1] * un + p * n.x(), u[2] * un + p * n.y(), (u[3] + p) * un};
 }
 
-// d(EulerFluxConservative)/du: the flux Jacobian along n (Blazek, eq. A.9, in 2D), the
-// off-diagonal blocks of the assembled first-order operator (flow_direct.cc).
-inline Eigen::Matrix4d EulerFluxJacobian(const State& u, const Vec2& n, double gamma) {
-  const double vx = u[1] / u[0], vy = u[2] / u[0];
-  const double g1 = gamma - 1;
-  const double phi = 0.5 * g1 * (vx * vx + vy * vy);
-  const double p = g1 * (u[3] - 0.5 * (u[1] * vx + u[2] * vy));
-  const double h = (u[3] + p) / u[0];
-  const double nx = n.x(), ny = n.y(), un = vx * nx + vy * ny;
-  Eigen::Matrix4d a;
-  a << 0, nx, ny, 0,                                                                     //
-      nx * phi - vx * un, un + vx * nx - g1 * vx * nx, vx * ny - g1 * vy * nx, g1 * nx,  //
-      ny * phi - vy * un, vy * nx - g1 * vx * ny, un + vy * ny - g1 * vy * ny, g1 * ny,  //
-      un * (phi - h), h * nx - g1 * vx * un, h * ny - g1 * vy * un, gamma * un;
-  return a;
-}
-
 // Roe's approximate Riemann solver with Harten's entropy fix on the acoustic waves and, when
 // `low_mach`, Rieper's correction: the normal velocity jump in the acoustic waves is scaled by
 // z = min(1, max Mach). Without it the pressure dissipation grows like 1/M and the solution at
