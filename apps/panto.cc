@@ -8,6 +8,7 @@
 #include <filesystem>
 #include <fstream>
 #include <iostream>
+#include <map>
 #include <string>
 #include <vector>
 
@@ -545,10 +546,21 @@ int main(int argc, char** argv) {
   rom_fit->add_option("--lags", fit_options.lags, "Lag states per input (the motion part)");
   rom_fit->add_option("--modes", fit_options.shedding_pairs, "Shedding modes per run");
   rom_fit->add_option("--slow-modes", fit_options.slow_pairs,
-                      "Modes below the shedding's band per run (the slow broadband part)");
+                      "DMD modes below the shedding's band per run (fitted beside it)");
+  std::string slow_band = "spectrum";
+  rom_fit
+      ->add_option("--slow-band", slow_band,
+                   "The lift below the shedding's band: its measured spectrum (spectrum, the "
+                   "default) or the slow DMD modes kept as lines (lines)")
+      ->check(CLI::IsMember({"spectrum", "lines"}));
   rom_fit->add_option("--bagging", fit_options.bagging_members, "Bagged DMD fits per run");
-  rom_fit->add_option("--skip", fit_options.skip_s, "Leading seconds of each run left out");
-  rom_fit->add_option("--seed", fit_options.seed, "Seed of the bagging's subsets");
+  rom_fit->add_option("--skip", fit_options.run_skip_s,
+                      "Leading seconds of each run left out: one for all (default 0.02) or one "
+                      "per snapshot file");
+  rom_fit->add_option("--seed", fit_options.seed,
+                      "Seed of the bagging's subsets and of the slow band's phases");
+  rom_fit->add_option("--threads", fit_options.threads,
+                      "Records fitted at once (default 0: every usable core)");
   rom_fit->add_option("--min-cycles", fit_options.min_shedding_cycles_per_m,
                       "Lowest shedding peak, cycles per metre of air (default 1)");
   auto* rom_pod = rom->add_subcommand("pod", "POD of a run's stored flow fields (ParaView)");
@@ -585,6 +597,13 @@ int main(int argc, char** argv) {
                    "Statistics of both from this position on the line (m), not from each run's "
                    "own statistics stretch")
       ->check(CLI::NonNegativeNumber);
+
+  int check_seeds = 1;
+  rom_check
+      ->add_option("--seeds", check_seeds,
+                   "Rerun each run with this many seeds of the surrogate's slow band: its mean "
+                   "and spread over them (default 1)")
+      ->check(CLI::Range(1, 1000));
 
   auto* snapshots = app.add_subcommand("snapshots", "Snapshot files (training data)");
   snapshots->require_subcommand(1);
@@ -681,7 +700,15 @@ int main(int argc, char** argv) {
     if (track->parsed()) return Track(case_path, overrides, out_dir, quiet);
     if (tunnel->parsed()) return Tunnel(case_path, overrides, out_dir, quiet);
     if (flow->parsed()) return Flow(case_path, overrides, out_dir, quiet);
-    if (rom_fit->parsed()) return RomFit(rom_inputs, rom_out, fit_options);
+    if (rom_fit->parsed()) {
+      fit_options.slow_band =
+          slow_band == "lines" ? panto::rom::SlowBand::kLines : panto::rom::SlowBand::kSpectrum;
+      if (fit_options.run_skip_s.size() == 1) {
+        fit_options.skip_s = fit_options.run_skip_s.front();
+        fit_options.run_skip_s.clear();
+      }
+      return RomFit(rom_inputs, rom_out, fit_options);
+    }
     if (import->parsed()) {
       const std::string name =
           import_name.empty() ? std::filesystem::path(import_csv).stem().string() : import_name;
@@ -693,7 +720,7 @@ int main(int argc, char** argv) {
     }
     if (rom_check->parsed()) {
       const panto::RomCheckSummary r =
-          panto::CheckSurrogate(rom_file, check_dirs, out_dir, check_from_m);
+          panto::CheckSurrogate(rom_file, check_dirs, out_dir, check_from_m, check_seeds);
       std::fputs(panto::RomCheckMarkdown(r).c_str(), stdout);
       std::printf("%s; wrote %s/rom_check.json\n", r.all_pass() ? "all pass" : "FAILURES",
                   out_dir.c_str());

@@ -5,7 +5,7 @@
 # each ROUNDS times, interleaved; the integrator's own wall time (summary.json's passage) and
 # the whole command's. Target (issue 23): the surrogate's passage in at most 0.2 s, 10^4 times
 # faster than the full order's 35 min. With a campaign folder it also times `panto rom fit` of
-# its snapshots (target: under 60 s on 2 cores).
+# its snapshots as scripts/train_default_rom.sh fits them (target: under 60 s on 2 cores).
 #
 # The surrogate's shedding lines (100-400 Hz) make CVODE's Adams method take 10-30 steps a
 # period at orders 7-9, so its step count depends on the tolerance only weakly. The surrogate
@@ -67,8 +67,17 @@ print(f"full order's 35 min / surrogate's passage: {35 * 60 / rom:.3g} (target >
       f"surrogate <= 0.2 s: {'yes' if rom <= 0.2 else 'NO'}")
 PY
 if [ -n "$campaign" ]; then
+  # The default surrogate's fit (scripts/train_default_rom.sh): the forced runs and, when the
+  # campaign holds it, the coupled passage with its first 0.8 s left out.
+  files=("$campaign"/excite_*/snapshots.h5)
+  skips=()
+  for f in "${files[@]}"; do skips+=(0.02); done
+  if [ -f "$campaign/coupled_open_360_long_a/snapshots.h5" ]; then
+    files+=("$campaign/coupled_open_360_long_a/snapshots.h5")
+    skips+=(0.8)
+  fi
   start=$(date +%s.%N)
-  "$panto" rom fit "$campaign"/excite_*/snapshots.h5 --out "$out/fit.h5" >/dev/null 2>&1
+  "$panto" rom fit "${files[@]}" --skip "${skips[@]}" --out "$out/fit.h5" >/dev/null 2>&1
   end=$(date +%s.%N)
-  python3 -c "print(f'panto rom fit of {len(__import__(\"glob\").glob(\"$campaign/excite_*/snapshots.h5\"))} runs: {$end - $start:.1f} s (target < 60 s)')"
+  python3 -c "print(f'panto rom fit of ${#files[@]} runs: {$end - $start:.1f} s (target < 60 s)')"
 fi

@@ -2,13 +2,17 @@
 # Regenerates the default aerodynamic surrogate (data/surrogates/default.h5) from its training
 # campaign: `panto excite` of data/campaign/excite_open.yaml at each training air speed (the
 # panhead's flow under multisine motion, 0.5 s each), then `panto rom fit` over their
-# snapshots. Two runs at a time, one thread each (2 cores).
+# snapshots, beside one full-order coupled passage in the open air at 360 km/h (200 m, 34 min on
+# one thread; the coupled flow's bracket sits in a high-lift state the forced runs do not visit,
+# docs/rom.md), its first 80 m (the pantograph settling from its start) left out of the fit.
+# Two runs at a time, one thread each (2 cores). Runs already finished in OUT_DIR are kept.
 #
 #   bash scripts/train_default_rom.sh [BUILD_DIR] [OUT_DIR] [SPEEDS...]
 #
 # Default speeds 70 85 115 140 160 m/s: 250-580 km/h in the open air, and the 69-160 m/s of air
-# that trains at 250-420 km/h meet in tunnels of 40-120 m2. 100 m/s (360 km/h) is left out on
-# purpose: the checks against the full order run there (docs/rom.md).
+# that trains at 250-420 km/h meet in tunnels of 40-120 m2. 100 m/s (360 km/h) is left out of
+# the forced runs: the checks against the full order run there (docs/rom.md) on passages not
+# used for training (COUPLED_B below, the tunnel's).
 set -euo pipefail
 build=${1:-build}
 out=${2:-out/campaign}
@@ -25,18 +29,38 @@ run_one() {
     --set "coupling.flow_overrides=[flow.time.threads=1]" > "$out/excite_$u.log" 2>&1
   echo "excite at $u m/s: $(head -1 "$out/excite_$u.log")"
 }
-pids=()
+finished() { [ -f "$1/summary.json" ] && grep -q '"status": "success"' "$1/summary.json"; }
+# The coupled passage (run A of docs/rom.md; run B, its twin with a 0.03 s flow warm-up, is the
+# open-air check: COUPLED_B=1 runs it too).
+coupled() {  # name, warm-up (s)
+  local dir="$out/$1"
+  if finished "$dir"; then echo "$1: kept ($dir)"; return 0; fi
+  "$panto" run data/cases/coupled_open_360.yaml -q --out "$dir" --set run.distance_m=200 \
+    --set run.stats_skip_m=80 --set coupling.warmup_s="$2" --set run.name="$1" \
+    --set "coupling.flow_overrides=[flow.time.threads=1]" > "$dir.log" 2>&1
+  echo "$1: $(head -1 "$dir.log")"
+}
+# At most two runs at once: a new one starts as soon as either finishes.
+slot() { while [ "$(jobs -rp | wc -l)" -ge 2 ]; do wait -n || true; done; }
+coupled coupled_open_360_long_a 0.02 &
+if [ "${COUPLED_B:-0}" = 1 ]; then slot; coupled coupled_open_360_long_b 0.03 & fi
 for u in "${speeds[@]}"; do
-  if [ -f "$out/excite_$u/summary.json" ] && grep -q '"status": "success"' "$out/excite_$u/summary.json"; then
+  if finished "$out/excite_$u"; then
     echo "excite at $u m/s: kept ($out/excite_$u)"; continue
   fi
+  slot
   run_one "$u" &
-  pids+=($!)
-  if [ ${#pids[@]} -ge 2 ]; then wait "${pids[0]}"; pids=("${pids[@]:1}"); fi
 done
 wait
+for dir in "${speeds[@]/#/$out/excite_}" "$out/coupled_open_360_long_a"; do
+  finished "$dir" || { echo "train_default_rom.sh: $dir did not finish (see $dir.log)" >&2; exit 1; }
+done
 snapshots=()
 for u in "${speeds[@]}"; do snapshots+=("$out/excite_$u/snapshots.h5"); done
 rom_out=${ROM_OUT:-data/surrogates/default.h5}
 mkdir -p "$(dirname "$rom_out")"
-"$panto" rom fit "${snapshots[@]}" --out "$rom_out"
+skips=()
+for u in "${speeds[@]}"; do skips+=(0.02); done  # the multisine's ramp
+# The coupled passage's first 80 m at 100 m/s of air: 0.8 s.
+"$panto" rom fit "${snapshots[@]}" "$out/coupled_open_360_long_a/snapshots.h5" --out "$rom_out" \
+  --skip "${skips[@]}" 0.8

@@ -84,7 +84,8 @@ panto_gtest(cases_tests cases/test_load_model_registry.cc cases/test_excitation.
 panto_gtest(calibration_tests calibration/test_calibration.cc)
 target_link_libraries(calibration_tests PRIVATE panto::calibration)
 
-panto_gtest(rom_tests rom/test_pod.cc rom/test_dmd.cc rom/test_surrogate.cc rom/test_field_pod.cc)
+panto_gtest(rom_tests rom/test_pod.cc rom/test_dmd.cc rom/test_surrogate.cc rom/test_field_pod.cc
+            rom/test_slow_band.cc)
 
 add_test(NAME cli.bad_input
          COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli/test_bad_input.sh $<TARGET_FILE:panto>

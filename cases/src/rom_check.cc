@@ -1,5 +1,6 @@
 #include "panto/cases/rom_check.h"
 
+#include <array>
 #include <cmath>
 #include <cstdio>
 #include <filesystem>
@@ -75,10 +76,13 @@ size_t FirstSample(const std::vector<double>& position, double from_m) {
 }
 
 // The case of a run directory, with the surrogate in place of its aerodynamic model.
-Case RomCaseOf(const std::string& dir, const nlohmann::json& summary, const std::string& model) {
+// `seed` > 0 sets the surrogate's slow-band seed (aero.rom_seed).
+Case RomCaseOf(const std::string& dir, const nlohmann::json& summary, const std::string& model,
+               unsigned seed = 0) {
   std::vector<std::string> overrides = summary.value("overrides", std::vector<std::string>{});
   overrides.push_back("run.aero_model=rom");
   overrides.push_back("aero.rom_file=" + fs::absolute(model).string());
+  if (seed > 0) overrides.push_back("aero.rom_seed=" + std::to_string(seed));
   overrides.push_back("output.figures=false");
   const std::string source = summary.value("source", "");
   std::error_code ec;
@@ -88,15 +92,21 @@ Case RomCaseOf(const std::string& dir, const nlohmann::json& summary, const std:
   return LoadCase((fs::path(dir) / "case.yaml").string(), overrides);
 }
 
+// `rom` holds the surrogate's value for each seed: the row's value is their mean, their
+// standard deviation its spread.
 void AddRow(RomCheckSummary* s, const std::string& run, std::string quantity, std::string unit,
-            double full, double rom, double relative, double floor) {
+            double full, const std::vector<double>& rom, double relative, double floor) {
   RomCheckRow r;
   r.run = run;
   r.quantity = std::move(quantity);
   r.unit = std::move(unit);
   r.full_order = full;
-  r.rom = rom;
-  const double diff = std::abs(rom - full);
+  const Statistics seeds = ComputeStatistics(rom);
+  const auto n = static_cast<double>(rom.size());
+  r.rom = seeds.mean;
+  r.rom_std = rom.size() > 1 ? seeds.std * std::sqrt(n / (n - 1.0)) : 0.0;  // sample std
+  r.seeds = static_cast<int>(rom.size());
+  const double diff = std::abs(r.rom - full);
   // Relative unless the absolute floor is the larger tolerance.
   if (floor > relative * std::abs(full)) {
     r.relative = false;
@@ -149,29 +159,40 @@ void Overlay(const std::string& out_dir, const std::string& name, const std::str
 }
 
 // A forced-motion run (`panto excite`): the surrogate driven by the same recorded air and
-// motion, its lifts' statistics after the ramp against the flow's.
+// motion, its lifts' statistics after the ramp against the flow's, for each of `seeds` seeds of
+// its slow band.
 void CheckExcitation(const std::string& dir, const nlohmann::json& full, const std::string& name,
-                     const rom::Surrogate& surrogate, RomCheckSummary* s) {
+                     const rom::Surrogate& surrogate, int seeds, RomCheckSummary* s) {
   const SnapshotSet set = ReadSnapshots((fs::path(dir) / "snapshots.h5").string());
-  const auto lifts = rom::PredictLifts(surrogate, set);
+  std::vector<std::array<std::vector<double>, rom::kSurrogateBodies>> lifts;
+  for (int seed = 0; seed < seeds; ++seed) {
+    rom::Surrogate seeded = surrogate;
+    seeded.slow_seed += static_cast<unsigned>(seed);
+    lifts.push_back(rom::PredictLifts(seeded, set));
+  }
   const double ramp_s = full["excitation"].value("ramp_s", 0.02);
   size_t first = 0;
   while (first + 1 < set.size() && set.time_s[first] < ramp_s) ++first;
   const char* names[2] = {"lift_strip_support", "lift_bracket"};
   const double dt = (set.time_s.back() - set.time_s.front()) / static_cast<double>(set.size() - 1);
   for (int b = 0; b < 2; ++b) {
-    const Statistics r = ComputeStatistics(std::span<const double>(lifts[b]).subspan(first));
+    std::vector<double> means, stds, peaks;
+    for (const auto& run : lifts) {
+      const Statistics r = ComputeStatistics(std::span<const double>(run[b]).subspan(first));
+      means.push_back(r.mean);
+      stds.push_back(r.std);
+      peaks.push_back(PeakHz(run[b], first, dt, 50.0));
+    }
     const std::string column = std::string(names[b]) + "_n";  // the excite summary's name
     PANTO_CHECK(full.contains("signals") && full["signals"].contains(column) &&
                     full["signals"][column].contains("mean"),
                 "rom check: ", dir, "/summary.json: no signals.", column, ".mean");
     const nlohmann::json& f = full["signals"][column];
-    AddRow(s, name, std::string(names[b]) + ".mean", "N", f["mean"].get<double>(), r.mean, 0.05,
+    AddRow(s, name, std::string(names[b]) + ".mean", "N", f["mean"].get<double>(), means, 0.05,
            10.0);
-    AddRow(s, name, std::string(names[b]) + ".std", "N", f["std"].get<double>(), r.std, 0.15, 0);
+    AddRow(s, name, std::string(names[b]) + ".std", "N", f["std"].get<double>(), stds, 0.15, 0);
     AddRow(s, name, "peak_frequency." + column, "Hz",
-           PeakHz(set.outputs.at(column), first, dt, 50.0), PeakHz(lifts[b], first, dt, 50.0),
-           kFrequencyTolerance, 0);
+           PeakHz(set.outputs.at(column), first, dt, 50.0), peaks, kFrequencyTolerance, 0);
   }
 }
 
@@ -184,8 +205,9 @@ bool RomCheckSummary::all_pass() const {
 }
 
 RomCheckSummary CheckSurrogate(const std::string& model, const std::vector<std::string>& dirs,
-                               const std::string& out_dir, double from_m) {
+                               const std::string& out_dir, double from_m, int seeds) {
   PANTO_CHECK(!dirs.empty(), "rom check: no run directories given");
+  PANTO_CHECK(seeds >= 1, "rom check: --seeds = ", seeds, ": must be >= 1");
   PANTO_CHECK(std::isfinite(from_m), "rom check: --from-m must be a finite number");
   RomCheckSummary s;
   s.model = model;
@@ -225,55 +247,84 @@ RomCheckSummary CheckSurrogate(const std::string& model, const std::vector<std::
     const std::string name = full.value("case", fs::path(dir).filename().string());
     s.runs.push_back(dir);
     if (full.contains("excitation")) {
-      CheckExcitation(dir, full, name, surrogate, &s);
+      CheckExcitation(dir, full, name, surrogate, seeds, &s);
       continue;
     }
     const std::string rom_dir = (fs::path(out_dir) / name).string();
-    const RunResult rom = RunCase(cases[k], rom_dir);
-    PANTO_CHECK(rom.summary.ok(), "rom check: the surrogate's run of ", name,
-                " failed: ", rom.summary.outcome.failure);
-    for (const std::string& w : rom.summary.warnings) s.warnings.push_back(name + ": " + w);
     const std::string ts = (fs::path(dir) / "timeseries.csv").string();
     const Table table = ReadCsv(ts);
     const double stats_from_m = s.from_m ? *s.from_m : full.value("statistics_from_m", 0.0);
     const std::vector<double>& position = table.Column("position_m", ts);
     const size_t first_full = FirstSample(position, stats_from_m);
-    const size_t first_rom = FirstSample(rom.series.position_m, stats_from_m);
-    // --from-m was checked against the case before anything ran; a timeseries.csv shorter than
-    // its case says is not that run's.
-    PANTO_CHECK(position.size() - first_full >= 2 && rom.series.size() - first_rom >= 2,
-                "rom check: ", ts, ": fewer than two samples from ", FormatReal(stats_from_m),
-                " m on");
-    for (const Quantity& q : kQuantities) {
-      const SignalSummary* r = rom.summary.Signal(q.signal);
-      const nlohmann::json& f = full["signals"][q.signal];
-      PANTO_CHECK(r && f.contains(q.stat), "rom check: ", dir, "/summary.json: no ", q.signal, ".",
-                  q.stat);
-      double full_value = f[q.stat].get<double>(), rom_value = Stat(r->stats, q.stat);
-      if (s.from_m) {
-        // Both from the series, over the same stretch of the line.
-        const std::string column = std::string(q.signal) + (r->unit == "m" ? "_m" : "_n");
-        const std::vector<double>& full_column = table.Column(column, ts);
-        const std::vector<double>* rom_column = nullptr;
-        for (const auto& c : rom.series.Columns())
-          if (column == c.name) rom_column = c.values;
-        PANTO_ASSERT(rom_column);
-        full_value = Stat(ComputeStatistics(std::span(full_column).subspan(first_full)), q.stat);
-        rom_value = Stat(ComputeStatistics(std::span(*rom_column).subspan(first_rom)), q.stat);
-      }
-      AddRow(&s, name, std::string(q.signal) + "." + q.stat, r->unit, full_value, rom_value,
-             q.relative, q.floor);
-    }
     const double dt = cases[k].options.run.output_dt_s;
-    PassageSeries series = rom.series;
+    // Per quantity (kQuantities, then kPeaks): the full order's value and each seed's.
+    std::vector<double> full_values;
+    std::vector<std::vector<double>> rom_values(std::size(kQuantities) + std::size(kPeaks));
+    std::vector<std::string> units;
+    for (int seed = 0; seed < seeds; ++seed) {
+      // The first run with the file's seed, the others with the next seeds on.
+      const Case c = seed == 0 ? cases[k]
+                               : RomCaseOf(dir, full, model,
+                                           surrogate.slow_seed + static_cast<unsigned>(seed));
+      const std::string seed_dir = rom_dir + (seed == 0 ? "" : "_seed" + std::to_string(seed));
+      const RunResult rom = RunCase(c, seed_dir);
+      PANTO_CHECK(rom.summary.ok(), "rom check: the surrogate's run of ", name,
+                  " failed: ", rom.summary.outcome.failure);
+      if (seed == 0)
+        for (const std::string& w : rom.summary.warnings) s.warnings.push_back(name + ": " + w);
+      const size_t first_rom = FirstSample(rom.series.position_m, stats_from_m);
+      // --from-m was checked against the case before anything ran; a timeseries.csv shorter
+      // than its case says is not that run's.
+      PANTO_CHECK(position.size() - first_full >= 2 && rom.series.size() - first_rom >= 2,
+                  "rom check: ", ts, ": fewer than two samples from ", FormatReal(stats_from_m),
+                  " m on");
+      size_t at = 0;
+      for (const Quantity& q : kQuantities) {
+        const SignalSummary* r = rom.summary.Signal(q.signal);
+        const nlohmann::json& f = full["signals"][q.signal];
+        PANTO_CHECK(r && f.contains(q.stat), "rom check: ", dir, "/summary.json: no ", q.signal,
+                    ".", q.stat);
+        double full_value = f[q.stat].get<double>(), rom_value = Stat(r->stats, q.stat);
+        if (s.from_m) {
+          // Both from the series, over the same stretch of the line.
+          const std::string column = std::string(q.signal) + (r->unit == "m" ? "_m" : "_n");
+          const std::vector<double>& full_column = table.Column(column, ts);
+          const std::vector<double>* rom_column = nullptr;
+          for (const auto& col : rom.series.Columns())
+            if (column == col.name) rom_column = col.values;
+          PANTO_ASSERT(rom_column);
+          full_value = Stat(ComputeStatistics(std::span(full_column).subspan(first_full)), q.stat);
+          rom_value = Stat(ComputeStatistics(std::span(*rom_column).subspan(first_rom)), q.stat);
+        }
+        if (seed == 0) {
+          full_values.push_back(full_value);
+          units.push_back(r->unit);
+        }
+        rom_values[at++].push_back(rom_value);
+      }
+      PassageSeries series = rom.series;
+      for (const Peak& p : kPeaks) {
+        std::vector<double>* rom_column = nullptr;
+        for (const auto& col : series.Columns())
+          if (p.column == std::string(col.name)) rom_column = col.values;
+        PANTO_ASSERT(rom_column);
+        if (seed == 0) {
+          full_values.push_back(PeakHz(table.Column(p.column, ts), first_full, dt, p.f_min_hz));
+          units.push_back("Hz");
+        }
+        rom_values[at++].push_back(PeakHz(*rom_column, first_rom, dt, p.f_min_hz));
+      }
+    }
+    size_t at = 0;
+    for (const Quantity& q : kQuantities) {
+      AddRow(&s, name, std::string(q.signal) + "." + q.stat, units[at], full_values[at],
+             rom_values[at], q.relative, q.floor);
+      ++at;
+    }
     for (const Peak& p : kPeaks) {
-      std::vector<double>* rom_column = nullptr;
-      for (const auto& c : series.Columns())
-        if (p.column == std::string(c.name)) rom_column = c.values;
-      PANTO_ASSERT(rom_column);
-      AddRow(&s, name, std::string("peak_frequency.") + p.column, "Hz",
-             PeakHz(table.Column(p.column, ts), first_full, dt, p.f_min_hz),
-             PeakHz(*rom_column, first_rom, dt, p.f_min_hz), kFrequencyTolerance, 0);
+      AddRow(&s, name, std::string("peak_frequency.") + p.column, "Hz", full_values[at],
+             rom_values[at], kFrequencyTolerance, 0);
+      ++at;
     }
     Overlay(out_dir, name, dir, rom_dir, &s.warnings);
   }
@@ -289,6 +340,12 @@ std::string RomCheckMarkdown(const RomCheckSummary& s) {
   if (s.from_m)
     md += "Statistics of both from x = " + FormatReal(*s.from_m) +
           " m on (`--from-m`), not from each run's own statistics stretch.\n";
+  int seeds = 1;
+  for (const RomCheckRow& r : s.rows) seeds = std::max(seeds, r.seeds);
+  const bool spread = seeds > 1;
+  if (spread)
+    md += "The surrogate's value is the mean over " + std::to_string(seeds) +
+          " seeds of its slow band (`--seeds`), +- their standard deviation.\n";
   std::string run;
   char line[512];
   for (const RomCheckRow& r : s.rows) {
@@ -298,13 +355,18 @@ std::string RomCheckMarkdown(const RomCheckSummary& s) {
             "\n\n| quantity | full order | surrogate | error | tolerance | pass |\n"
             "|---|---|---|---|---|---|\n";
     }
+    char value[64];
+    if (spread)
+      std::snprintf(value, sizeof value, "%.5g +- %.3g", r.rom, r.rom_std);
+    else
+      std::snprintf(value, sizeof value, "%.5g", r.rom);
     if (r.relative)
-      std::snprintf(line, sizeof line, "| %s (%s) | %.5g | %.5g | %.1f %% | %.0f %% | %s |\n",
-                    r.quantity.c_str(), r.unit.c_str(), r.full_order, r.rom, 100 * r.error,
+      std::snprintf(line, sizeof line, "| %s (%s) | %.5g | %s | %.1f %% | %.0f %% | %s |\n",
+                    r.quantity.c_str(), r.unit.c_str(), r.full_order, value, 100 * r.error,
                     100 * r.tolerance, r.pass ? "yes" : "**no**");
     else
-      std::snprintf(line, sizeof line, "| %s (%s) | %.5g | %.5g | %.1f N | %.0f N | %s |\n",
-                    r.quantity.c_str(), r.unit.c_str(), r.full_order, r.rom, r.error, r.tolerance,
+      std::snprintf(line, sizeof line, "| %s (%s) | %.5g | %s | %.1f N | %.0f N | %s |\n",
+                    r.quantity.c_str(), r.unit.c_str(), r.full_order, value, r.error, r.tolerance,
                     r.pass ? "yes" : "**no**");
     md += line;
   }

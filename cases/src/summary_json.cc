@@ -296,6 +296,8 @@ nlohmann::json ToJson(const RomCheckSummary& s) {
                     {"unit", r.unit},
                     {"full_order", r.full_order},
                     {"rom", r.rom},
+                    {"rom_std", r.rom_std},
+                    {"seeds", r.seeds},
                     {"error", r.error},
                     {"error_kind", r.relative ? "relative" : "absolute"},
                     {"tolerance", r.tolerance},

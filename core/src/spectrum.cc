@@ -71,51 +71,100 @@ class RealFft {
 };
 }  // namespace
 
-Spectrum WelchPsd(std::span<const double> x, double dt_s, const WelchOptions& options) {
-  std::string error;
-  PANTO_ASSERT(options.IsValid(&error), error);
-  PANTO_ASSERT(dt_s > 0.0 && x.size() >= 2);
-  const int n_total = static_cast<int>(x.size());
-  int n = static_cast<int>(std::lround(options.segment_s / dt_s));
-  n = std::clamp(n, 2, n_total);
-  const int step = std::max(1, static_cast<int>(std::lround(n * (1.0 - options.overlap))));
+namespace {
+// Welch's segments of a record: their length, stride, window and the density's scale.
+struct WelchSegments {
+  int n = 0, step = 0, bins = 0, count = 0;
+  std::vector<double> window;
+  double denominator = 0;  // density = |X|^2 / denominator (one-sided factor aside)
+  double resolution_hz = 0;
 
-  std::vector<double> w(static_cast<size_t>(n), 1.0);
-  for (int i = 0; i < n; ++i) {
-    const double phase = 2.0 * std::numbers::pi * i / n;  // periodic form: exact for Welch sums
-    if (options.window == Window::kHann) w[i] = 0.5 - 0.5 * std::cos(phase);
-    if (options.window == Window::kHamming) w[i] = 0.54 - 0.46 * std::cos(phase);
+  WelchSegments(int n_total, double dt_s, const WelchOptions& options) {
+    std::string error;
+    PANTO_ASSERT(options.IsValid(&error), error);
+    PANTO_ASSERT(dt_s > 0.0 && n_total >= 2);
+    n = std::clamp(static_cast<int>(std::lround(options.segment_s / dt_s)), 2, n_total);
+    step = std::max(1, static_cast<int>(std::lround(n * (1.0 - options.overlap))));
+    window.assign(static_cast<size_t>(n), 1.0);
+    for (int i = 0; i < n; ++i) {
+      const double phase = 2.0 * std::numbers::pi * i / n;  // periodic form: exact for Welch sums
+      if (options.window == Window::kHann) window[i] = 0.5 - 0.5 * std::cos(phase);
+      if (options.window == Window::kHamming) window[i] = 0.54 - 0.46 * std::cos(phase);
+    }
+    double s2 = 0.0;
+    for (double v : window) s2 += v * v;
+    bins = n / 2 + 1;
+    const double fs = 1.0 / dt_s;
+    denominator = fs * s2;
+    resolution_hz = fs / n;
+    for (int start = 0; start + n <= n_total; start += step) ++count;
   }
-  double s2 = 0.0;
-  for (double v : w) s2 += v * v;
-
-  const int bins = n / 2 + 1;
-  Spectrum spectrum;
-  spectrum.frequency_hz.resize(static_cast<size_t>(bins));
-  spectrum.density.assign(static_cast<size_t>(bins), 0.0);
-  const double fs = 1.0 / dt_s;
-  spectrum.resolution_hz = fs / n;
-  for (int k = 0; k < bins; ++k) spectrum.frequency_hz[k] = k * spectrum.resolution_hz;
-
-  RealFft fft(n);
-  for (int start = 0; start + n <= n_total; start += step) {
+  // One-sided: every bin but DC and (for even n) Nyquist carries its negative twin.
+  double OneSided(int k) const { return k == 0 || (n % 2 == 0 && k == n / 2) ? 1.0 : 2.0; }
+  // The windowed segment starting at `start` into fft.in(), its mean removed if asked.
+  void Load(std::span<const double> x, int start, bool detrend, RealFft& fft) const {
     double mean = 0.0;
-    if (options.detrend_mean) {
+    if (detrend) {
       for (int i = 0; i < n; ++i) mean += x[start + i];
       mean /= n;
     }
-    for (int i = 0; i < n; ++i) fft.in()[i] = (x[start + i] - mean) * w[i];
-    const fftw_complex* X = fft.Execute();
-    for (int k = 0; k < bins; ++k) {
-      const double power = X[k][0] * X[k][0] + X[k][1] * X[k][1];
-      // One-sided: every bin but DC and (for even n) Nyquist carries its negative twin.
-      const bool single = k == 0 || (n % 2 == 0 && k == n / 2);
-      spectrum.density[k] += (single ? 1.0 : 2.0) * power / (fs * s2);
-    }
-    ++spectrum.segments;
+    for (int i = 0; i < n; ++i) fft.in()[i] = (x[start + i] - mean) * window[i];
   }
-  for (double& d : spectrum.density) d /= spectrum.segments;
+};
+}  // namespace
+
+Spectrum WelchPsd(std::span<const double> x, double dt_s, const WelchOptions& options) {
+  const WelchSegments seg(static_cast<int>(x.size()), dt_s, options);
+  Spectrum spectrum;
+  spectrum.resolution_hz = seg.resolution_hz;
+  spectrum.frequency_hz.resize(static_cast<size_t>(seg.bins));
+  spectrum.density.assign(static_cast<size_t>(seg.bins), 0.0);
+  for (int k = 0; k < seg.bins; ++k) spectrum.frequency_hz[k] = k * seg.resolution_hz;
+  RealFft fft(seg.n);
+  for (int j = 0; j < seg.count; ++j) {
+    seg.Load(x, j * seg.step, options.detrend_mean, fft);
+    const fftw_complex* X = fft.Execute();
+    for (int k = 0; k < seg.bins; ++k)
+      spectrum.density[k] +=
+          seg.OneSided(k) * (X[k][0] * X[k][0] + X[k][1] * X[k][1]) / seg.denominator;
+  }
+  spectrum.segments = seg.count;
+  for (double& d : spectrum.density) d /= seg.count;
   return spectrum;
+}
+
+CrossSpectrum WelchCrossSpectrum(std::span<const double> x, std::span<const double> y, double dt_s,
+                                 const WelchOptions& options) {
+  PANTO_ASSERT(x.size() == y.size());
+  const WelchSegments seg(static_cast<int>(x.size()), dt_s, options);
+  CrossSpectrum cs;
+  cs.resolution_hz = seg.resolution_hz;
+  cs.segments = seg.count;
+  cs.frequency_hz.resize(static_cast<size_t>(seg.bins));
+  for (int k = 0; k < seg.bins; ++k) cs.frequency_hz[k] = k * seg.resolution_hz;
+  cs.xx.assign(static_cast<size_t>(seg.bins), 0.0);
+  cs.yy.assign(static_cast<size_t>(seg.bins), 0.0);
+  cs.xy.assign(static_cast<size_t>(seg.bins), {0.0, 0.0});
+  RealFft fx(seg.n), fy(seg.n);
+  for (int j = 0; j < seg.count; ++j) {
+    seg.Load(x, j * seg.step, options.detrend_mean, fx);
+    seg.Load(y, j * seg.step, options.detrend_mean, fy);
+    const fftw_complex* X = fx.Execute();
+    const fftw_complex* Y = fy.Execute();
+    for (int k = 0; k < seg.bins; ++k) {
+      // As WelchPsd sums, so that xx and yy are its densities to the bit.
+      cs.xx[k] += seg.OneSided(k) * (X[k][0] * X[k][0] + X[k][1] * X[k][1]) / seg.denominator;
+      cs.yy[k] += seg.OneSided(k) * (Y[k][0] * Y[k][0] + Y[k][1] * Y[k][1]) / seg.denominator;
+      cs.xy[k] += seg.OneSided(k) * std::complex<double>(X[k][0], X[k][1]) *
+                  std::complex<double>(Y[k][0], -Y[k][1]) / seg.denominator;
+    }
+  }
+  for (int k = 0; k < seg.bins; ++k) {
+    cs.xx[k] /= seg.count;
+    cs.yy[k] /= seg.count;
+    cs.xy[k] /= static_cast<double>(seg.count);
+  }
+  return cs;
 }
 
 std::vector<double> DominantFrequencies(const Spectrum& s, double f_min, size_t count) {

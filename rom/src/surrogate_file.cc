@@ -41,6 +41,8 @@ void WriteSurrogate(const std::string& path, const Surrogate& s) {
   h5.WriteScalar("/reference_length_m", s.reference_length_m);
   h5.WriteScalar("/fit_wall_s", s.fit_wall_s);
   WriteVec(h5, "/lag_rates", s.lag_rates);
+  h5.WriteScalar("/slow_cut_per_m", s.slow_cut_per_m);
+  h5.WriteScalar("/slow_seed", static_cast<double>(s.slow_seed));
   h5.WriteScalar("/runs/count", static_cast<double>(s.runs.size()));
   for (size_t i = 0; i < s.runs.size(); ++i) {
     const TrainingRun& r = s.runs[i];
@@ -67,6 +69,10 @@ void WriteSurrogate(const std::string& path, const Surrogate& s) {
     WriteVec(h5, g + "/lift_std_m2", p.lift_std_m2);
     WriteVec(h5, g + "/motion_explained", p.motion_explained);
     WriteVec(h5, g + "/residual_std_m2", p.residual_std_m2);
+    if (!p.slow.empty()) {
+      WriteVec(h5, g + "/slow_frequency_per_m", p.slow.frequency_per_m);
+      WriteComplex(h5, g + "/slow_density", p.slow.density);
+    }
   }
   h5.Commit();
 }
@@ -81,6 +87,13 @@ Surrogate ReadSurrogate(const std::string& path) {
   s.reference_length_m = h5.Scalar("/reference_length_m");
   s.fit_wall_s = h5.Scalar("/fit_wall_s");
   s.lag_rates = ReadVec(h5, "/lag_rates");
+  // Files from before the slow band have none (their slow modes are among the shedding's).
+  if (h5.Has("/slow_cut_per_m")) {
+    s.slow_cut_per_m = h5.Scalar("/slow_cut_per_m");
+    s.slow_seed = static_cast<unsigned>(h5.Scalar("/slow_seed"));
+    PANTO_CHECK(s.slow_cut_per_m >= 0, path, ": /slow_cut_per_m = ", s.slow_cut_per_m,
+                ": must be >= 0");
+  }
   const auto runs = static_cast<size_t>(h5.Scalar("/runs/count"));
   for (size_t i = 0; i < runs; ++i) {
     const std::string g = "/runs/" + std::to_string(i);
@@ -120,6 +133,13 @@ Surrogate ReadSurrogate(const std::string& path) {
     p.lift_std_m2 = ReadVec(h5, g + "/lift_std_m2");
     p.motion_explained = ReadVec(h5, g + "/motion_explained");
     p.residual_std_m2 = ReadVec(h5, g + "/residual_std_m2");
+    if (h5.Has(g + "/slow_frequency_per_m")) {
+      p.slow.frequency_per_m = ReadVec(h5, g + "/slow_frequency_per_m");
+      p.slow.density = ReadComplex(h5, g + "/slow_density");
+      PANTO_CHECK(
+          p.slow.density.rows() == 3 && p.slow.density.cols() == p.slow.frequency_per_m.size(),
+          path, ": ", g, ": the slow band's density is not 3 x its bins");
+    }
     PANTO_CHECK(p.mean_m2.size() == kSurrogateBodies && p.direct_m2.rows() == kSurrogateBodies &&
                     p.direct_m2.cols() == kSurrogateInputs &&
                     p.lag_m2.rows() == (lags ? kSurrogateBodies : p.lag_m2.rows()) &&
@@ -188,6 +208,16 @@ std::string DescribeSurrogate(const Surrogate& s) {
                     static_cast<long>(k), p.shedding_omega(k), hz, hz_std,
                     2 * std::abs(p.shedding_amplitude_m2(0, k)),
                     2 * std::abs(p.shedding_amplitude_m2(1, k)));
+      out += line;
+    }
+    if (!p.slow.empty()) {
+      const Eigen::Vector2d v = SlowBandVariance(p.slow, s.slow_cut_per_m);
+      std::snprintf(line, sizeof line,
+                    "    slow band below %.3g cycles per metre of air (%.1f Hz): RMS %.4f | %.4f, "
+                    "%ld bins of %.3g cycles/m\n",
+                    s.slow_cut_per_m, s.slow_cut_per_m * p.air_speed_mps / s.reference_length_m,
+                    std::sqrt(v(0)), std::sqrt(v(1)),
+                    static_cast<long>(p.slow.frequency_per_m.size()), p.slow.frequency_per_m(0));
       out += line;
     }
   }

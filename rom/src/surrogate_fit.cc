@@ -14,7 +14,9 @@
 #include "panto/core/io.h"
 #include "panto/core/keys.h"
 #include "panto/core/spectrum.h"
+#include "panto/core/threads.h"
 #include "panto/rom/dmd.h"
+#include "panto/rom/slow_band.h"
 #include "panto/rom/surrogate.h"
 #include "surrogate_names.h"
 
@@ -259,8 +261,10 @@ struct Shedding {
   int failed = 0;
 };
 
+// Modes below `drop_below_per_m` cycles per metre of air are fitted but not kept (the slow band
+// carries that part); 0 keeps every mode.
 Shedding FitShedding(const Record& r, const Eigen::MatrixXd& residual, const FitOptions& o,
-                     bool bagged) {
+                     bool bagged, double drop_below_per_m = 0.0) {
   const Eigen::Index n = residual.rows();
   const Eigen::Index m = (n + o.decimate - 1) / o.decimate;
   Eigen::MatrixXd x(kSurrogateBodies, m);
@@ -322,7 +326,9 @@ Shedding FitShedding(const Record& r, const Eigen::MatrixXd& residual, const Fit
   // The positive-frequency member of each pair, at its record-mean amplitude.
   std::vector<Eigen::Index> keep;
   for (Eigen::Index k = 0; k < fit.model.rank(); ++k)
-    if (fit.model.eigenvalues(k).imag() > 0) keep.push_back(k);
+    if (fit.model.eigenvalues(k).imag() > 0 &&
+        fit.model.eigenvalues(k).imag() >= 2.0 * std::numbers::pi * drop_below_per_m)
+      keep.push_back(k);
   const auto kk = static_cast<Eigen::Index>(keep.size());
   out.omega.resize(kk);
   out.omega_std.resize(kk);
@@ -355,6 +361,14 @@ Shedding FitShedding(const Record& r, const Eigen::MatrixXd& residual, const Fit
   return out;
 }
 
+// ", slow band RMS a, b m^2" for the progress line ("" without one).
+std::string SlowBandSummary(const SpeedPoint& p, double cut_per_m) {
+  if (p.slow.empty()) return "";
+  const Eigen::Vector2d v = SlowBandVariance(p.slow, cut_per_m);
+  return "; slow band RMS " + FormatReal(std::sqrt(v(0))) + ", " + FormatReal(std::sqrt(v(1))) +
+         " m^2";
+}
+
 }  // namespace
 
 bool FitOptions::IsValid(std::string* error) const {
@@ -374,6 +388,12 @@ bool FitOptions::IsValid(std::string* error) const {
   if (!(min_shedding_cycles_per_m > 0))
     return fail("minimum shedding frequency " + FormatReal(min_shedding_cycles_per_m) +
                 ": must be > 0");
+  if (!(slow_segment_fraction > 0 && slow_segment_fraction <= 1))
+    return fail("slow band's segment fraction " + FormatReal(slow_segment_fraction) +
+                ": must be in (0, 1]");
+  for (double s : run_skip_s)
+    if (s < 0) return fail("--skip = " + FormatReal(s) + ": must be >= 0");
+  if (threads < 0) return fail("--threads = " + std::to_string(threads) + ": must be >= 0");
   if (!(pool_tolerance >= 0 && pool_tolerance < 1))
     return fail("pool tolerance " + FormatReal(pool_tolerance) + ": must be in [0, 1)");
   return true;
@@ -414,11 +434,20 @@ Surrogate FitSurrogate(const std::vector<TrainingData>& runs, const FitOptions& 
   auto say = [&](const std::string& line) {
     if (progress) progress(line);
   };
+  PANTO_CHECK(o.run_skip_s.empty() || o.run_skip_s.size() == runs.size(), "rom fit: --skip gives ",
+              o.run_skip_s.size(), " values for ", runs.size(),
+              " snapshot files; give one for all or one per file");
+  const int threads = ResolveThreads(o.threads);
   Surrogate sur;
   sur.code_version = PANTO_VERSION;
+  const bool spectrum = o.slow_band == SlowBand::kSpectrum;
+  sur.slow_cut_per_m = spectrum ? o.min_shedding_cycles_per_m : 0.0;
+  sur.slow_seed = o.seed;
   std::vector<Record> records;
-  for (const TrainingData& run : runs) {
-    records.push_back(MakeRecord(run, o.skip_s, sur.reference_length_m));
+  for (size_t i = 0; i < runs.size(); ++i) {
+    const TrainingData& run = runs[i];
+    const double skip = o.run_skip_s.empty() ? o.skip_s : o.run_skip_s[i];
+    records.push_back(MakeRecord(run, skip, sur.reference_length_m));
     const Record& r = records.back();
     TrainingRun t;
     t.file = run.file;
@@ -469,11 +498,16 @@ Surrogate FitSurrogate(const std::vector<TrainingData>& runs, const FitOptions& 
   for (int pass = 0; pass < kPasses; ++pass) {
     std::vector<std::vector<Eigen::MatrixXd>> motion_res;
     SolveAll(points, basis, sur.lag_rates, &motion_res, nullptr);
+    // Each record's shedding on its own thread (the records are independent).
+    std::vector<std::pair<size_t, size_t>> records_of;
     for (size_t g = 0; g < points.size(); ++g) {
-      basis[g].clear();
-      for (size_t k = 0; k < motion_res[g].size(); ++k)
-        basis[g].push_back(FitShedding(*points[g][k], motion_res[g][k], o, false).basis);
+      basis[g].assign(motion_res[g].size(), {});
+      for (size_t k = 0; k < motion_res[g].size(); ++k) records_of.emplace_back(g, k);
     }
+    ParallelFor(records_of.size(), threads, [&](size_t i) {
+      const auto [g, k] = records_of[i];
+      basis[g][k] = FitShedding(*points[g][k], motion_res[g][k], o, false).basis;
+    });
     sur.lag_rates = FitLagRates(points, basis, sur.lag_rates, residuals);
   }
   {
@@ -486,10 +520,13 @@ Surrogate FitSurrogate(const std::vector<TrainingData>& runs, const FitOptions& 
   std::vector<std::vector<Eigen::MatrixXd>> motion_res;
   const std::vector<Eigen::MatrixXd> thetas =
       SolveAll(points, basis, sur.lag_rates, &motion_res, nullptr);
-  for (size_t g = 0; g < groups.size(); ++g) {
+  // Each trained speed's point on its own thread, reported in order after.
+  std::vector<SpeedPoint> fitted(groups.size());
+  std::vector<std::string> reports(groups.size());
+  ParallelFor(groups.size(), threads, [&](size_t g) {
     const std::vector<Eigen::MatrixXd>& res = motion_res[g];
     const Eigen::MatrixXd& theta = thetas[g];
-    SpeedPoint p;
+    SpeedPoint& p = fitted[g];
     p.runs = static_cast<int>(groups[g].size());
     double speed = 0, density = 0;
     for (size_t i : groups[g]) {
@@ -517,8 +554,13 @@ Surrogate FitSurrogate(const std::vector<TrainingData>& runs, const FitOptions& 
     }
     // The shedding of each run; a pooled point keeps every run's modes at 1 / sqrt(runs).
     std::vector<Shedding> sheds;
-    for (size_t k = 0; k < res.size(); ++k)
-      sheds.push_back(FitShedding(*points[g][k], res[k], o, true));
+    std::vector<SlowSpectrum> slow;
+    for (size_t k = 0; k < res.size(); ++k) {
+      sheds.push_back(FitShedding(*points[g][k], res[k], o, true, sur.slow_cut_per_m));
+      if (spectrum)
+        slow.push_back(EstimateSlowBand(points[g][k]->air_m, res[k], sur.slow_cut_per_m,
+                                        o.slow_segment_fraction));
+    }
     Eigen::Index modes = 0;
     for (const Shedding& s : sheds) modes += s.omega.size();
     p.shedding_omega.resize(modes);
@@ -534,16 +576,32 @@ Surrogate FitSurrogate(const std::vector<TrainingData>& runs, const FitOptions& 
       p.bagging_failed += s.failed;
       at += s.omega.size();
     }
+    if (spectrum) {
+      // The shedding's modes now carry what the slow band does not: each body's variance less
+      // the band's.
+      p.slow = AverageSlowBands(slow);
+      const Eigen::Vector2d slow_variance = SlowBandVariance(p.slow, sur.slow_cut_per_m);
+      for (int b = 0; b < kSurrogateBodies; ++b) {
+        const double modelled = 2.0 * p.shedding_amplitude_m2.row(b).squaredNorm();
+        if (modelled > 0)
+          p.shedding_amplitude_m2.row(b) *=
+              std::sqrt(std::max(0.0, modelled - slow_variance(b)) / modelled);
+      }
+    }
     const int dom = p.DominantMode(0);
-    say("point " + FormatReal(p.air_speed_mps) + " m/s (" + std::to_string(p.runs) +
-        " run(s)): mean lift/q " + FormatReal(p.mean_m2(0)) + ", " + FormatReal(p.mean_m2(1)) +
-        " m^2; motion explains " + FormatReal(100 * p.motion_explained(0)) + " %, " +
-        FormatReal(100 * p.motion_explained(1)) + " %; strips' shedding " +
-        (dom >= 0 ? FormatReal(p.shedding_omega(dom) * p.air_speed_mps /
-                               (2 * std::numbers::pi * sur.reference_length_m))
-                  : std::string("-")) +
-        " Hz");
-    sur.points.push_back(std::move(p));
+    reports[g] =
+        ("point " + FormatReal(p.air_speed_mps) + " m/s (" + std::to_string(p.runs) +
+         " run(s)): mean lift/q " + FormatReal(p.mean_m2(0)) + ", " + FormatReal(p.mean_m2(1)) +
+         " m^2; motion explains " + FormatReal(100 * p.motion_explained(0)) + " %, " +
+         FormatReal(100 * p.motion_explained(1)) + " %; strips' shedding " +
+         (dom >= 0 ? FormatReal(p.shedding_omega(dom) * p.air_speed_mps /
+                                (2 * std::numbers::pi * sur.reference_length_m))
+                   : std::string("-")) +
+         " Hz" + SlowBandSummary(p, sur.slow_cut_per_m));
+  });
+  for (size_t g = 0; g < groups.size(); ++g) {
+    say(reports[g]);
+    sur.points.push_back(std::move(fitted[g]));
   }
   sur.fit_wall_s =
       std::chrono::duration<double>(std::chrono::steady_clock::now() - wall_start).count();

@@ -38,6 +38,11 @@ void ShedAt(const SpeedPoint& p, double air_m, double shed[kSurrogateBodies]) {
 
 SurrogateLoadModel::SurrogateLoadModel(Surrogate surrogate) : surrogate_(std::move(surrogate)) {
   PANTO_ASSERT(!surrogate_.points.empty());
+  // Each point's slow band its own realisation (independent phases: the interpolation's
+  // square-root weights then interpolate its variance, as for the shedding).
+  for (size_t i = 0; i < surrogate_.points.size(); ++i)
+    slow_.emplace_back(surrogate_.points[i].slow, surrogate_.slow_cut_per_m,
+                       surrogate_.slow_seed + 7919u * static_cast<unsigned>(i + 1));
 }
 
 void SurrogateLoadModel::Bracket(double u, int* lower, double* weight) const {
@@ -81,7 +86,11 @@ AeroForces SurrogateLoadModel::Forces(const AeroKinematics& k, const InflowState
   double shed_a[kSurrogateBodies] = {}, shed_b[kSurrogateBodies] = {};
   if (lag_states) {
     ShedAt(a, air_m, shed_a);
-    if (w > 0) ShedAt(b, air_m, shed_b);
+    slow_[static_cast<size_t>(i)].AddAt(air_m, shed_a);
+    if (w > 0) {
+      ShedAt(b, air_m, shed_b);
+      slow_[static_cast<size_t>(i + 1)].AddAt(air_m, shed_b);
+    }
   }
   for (int body = 0; body < kSurrogateBodies; ++body) {
     auto linear = [&](const SpeedPoint& p) {
@@ -201,6 +210,7 @@ namespace {
 
 struct RomOptions final : LoadModelOptions {
   std::string file;  // "" = the default surrogate
+  int seed = 0;      // the slow band's phases; 0 = the file's
   std::unique_ptr<LoadModelOptions> Clone() const override {
     return std::make_unique<RomOptions>(*this);
   }
@@ -208,6 +218,10 @@ struct RomOptions final : LoadModelOptions {
     schema.Path("aero.rom_file", &file,
                 "rom: the surrogate (HDF5, from panto rom fit; default: data/surrogates/"
                 "default.h5)");
+    schema.Integer("aero.rom_seed", &seed, Range::NonNegative(),
+                   "rom: seed of the slow band's phases (0: the surrogate file's); other seeds "
+                   "give other realisations of the same spectrum, for the surrogate's own "
+                   "run-to-run spread");
   }
 };
 
@@ -239,12 +253,15 @@ void RegisterRomLoadModels(LoadModelRegistry& registry) {
       "state integrated with the pantograph";
   rom.new_options = [] { return std::make_unique<RomOptions>(); };
   rom.make = [](const LoadModelOptions& o, const LoadModelContext&) {
-    const std::string& file = static_cast<const RomOptions&>(o).file;
+    const auto& options = static_cast<const RomOptions&>(o);
+    const std::string& file = options.file;
     const std::string path = file.empty() ? DefaultSurrogatePath() : file;
     PANTO_CHECK(fs::exists(path), "aero.rom_file = ", file.empty() ? "(default)" : file, ": ", path,
                 " does not exist",
                 file.empty() ? " (bash scripts/train_default_rom.sh regenerates it)" : "");
-    return std::make_unique<SurrogateLoadModel>(CachedSurrogate(path));
+    Surrogate surrogate = CachedSurrogate(path);
+    if (options.seed > 0) surrogate.slow_seed = static_cast<unsigned>(options.seed);
+    return std::make_unique<SurrogateLoadModel>(std::move(surrogate));
   };
   registry.Add(std::move(rom));
 }

@@ -237,6 +237,10 @@ expect_bad rom_file_missing "aero.rom_file = $work/none.h5: $work/none.h5 does n
 printf 'time_s,u_rel_mps,rho_kgm3,w_strip_support_mps,w_bracket_mps,lift_strip_support_n,lift_bracket_n,yaw_rad\n0,100,1.2,0,0,1,1,0\n' >"$work/forces.csv"
 printf 'time_s,u_rel_mps,rho_kgm3,w_strip_support_mps,w_bracket_mps,lift_strip_support_n,lift_bracket_n\n0,100,1.2,0,0,1,1\n1e-4,100,1.2,0,0,1,1\n2e-4,100,1.2,0,0,1,1\n' >"$work/good.csv"
 "$panto" snapshots import "$work/good.csv" --out "$work/good.h5" >/dev/null
+expect_bad rom_fit_bad_slow_band "--slow-band" rom fit "$work/good.h5" --out "$work/model.h5" --slow-band wide
+expect_bad rom_fit_skip_per_file "--skip gives 3 values for 2 snapshot files" rom fit "$work/good.h5" "$work/good.h5" --out "$work/model.h5" --skip 0 0.1 0.2
+expect_bad rom_check_no_seeds "--seeds" rom check "$src/data/surrogates/default.h5" "$work/qs60" --out "$work/check_seeds" --seeds 0
+expect_bad rom_seed_negative "aero.rom_seed" run --set run.aero_model=rom --set aero.rom_seed=-1
 expect_bad rom_pod_without_fields "good.h5: 0 stored fields; a POD needs at least 2" rom pod "$work/good.h5" --out "$work/pod"
 expect_bad import_unknown_column "column 'yaw_rad' is not a snapshot input or output" snapshots import "$work/forces.csv" --out "$work/s.h5"
 

@@ -38,8 +38,12 @@ struct Truth {
 
 // A training run of the known system at air speed u: the bodies' velocities are multisines
 // (2-40 Hz), the lags integrated by RK4 on a grid ten times finer than the samples.
+// `slow` > 0 adds to each body's lift coefficient a slow broadband part: an Ornstein-Uhlenbeck
+// process in metres of air (standard deviation `slow`, correlation length kSlowLength), the
+// bracket's half the strip's plus one of its own (slow / 2).
+constexpr double kSlowLength = 0.5;  // m of air
 panto::SnapshotSet SyntheticRun(const Truth& k, double u, double duration, unsigned seed,
-                                double noise) {
+                                double noise, double slow = 0.0) {
   const double dt = 1e-4, rho = 1.225, q = 0.5 * rho * u * u;
   std::mt19937 draw(seed);
   std::uniform_real_distribution<double> phase(0, 2 * kPi);
@@ -58,6 +62,7 @@ panto::SnapshotSet SyntheticRun(const Truth& k, double u, double duration, unsig
   s.case_yaml = "synthetic: " + std::to_string(u) + "\n";
   s.code_version = "test";
   double x[2] = {velocity(0, 0) / u, velocity(1, 0) / u};  // lags at rest on their inputs
+  double ou[2] = {slow * gauss(draw), 0.5 * slow * gauss(draw)};
   const int n = static_cast<int>(std::lround(duration / dt));
   for (int m = 0; m <= n; ++m) {
     const double t = m * dt, air = u * t;
@@ -74,9 +79,16 @@ panto::SnapshotSet SyntheticRun(const Truth& k, double u, double duration, unsig
         }
       }
     }
+    if (m > 0 && slow > 0) {
+      // The exact Ornstein-Uhlenbeck step over u dt metres of air.
+      const double a = std::exp(-u * dt / kSlowLength), e = std::sqrt(1.0 - a * a);
+      ou[0] = a * ou[0] + e * slow * gauss(draw);
+      ou[1] = a * ou[1] + e * 0.5 * slow * gauss(draw);
+    }
+    const double slow_part[2] = {ou[0], 0.5 * ou[0] + ou[1]};
     double lift[2];
     for (int b = 0; b < 2; ++b) {
-      double c = k.mean[b];
+      double c = k.mean[b] + slow_part[b];
       for (int i = 0; i < 2; ++i) c += k.direct[b][i] * velocity(i, t) / u + k.lag[b][i] * x[i];
       for (int mode = 0; mode < 2; ++mode)
         c += 2 * std::real(k.amplitude[b][mode] *
@@ -105,6 +117,7 @@ panto::rom::FitOptions KnownOptions() {
   o.lags = 1;
   o.shedding_pairs = 2;
   o.slow_pairs = 0;  // the known system has no slow part
+  o.slow_band = panto::rom::SlowBand::kLines;
   o.bagging_members = 4;
   o.skip_s = 0.0;
   return o;
@@ -207,7 +220,14 @@ TEST(Surrogate, InterpolatesBetweenSpeedsAndWarnsOutsideTheirRange) {
 }
 
 TEST(Surrogate, FileRoundTripIsBitForBit) {
-  const Surrogate s = FitKnown(0.0);
+  const Truth truth;
+  panto::rom::FitOptions o = KnownOptions();
+  o.slow_band = panto::rom::SlowBand::kSpectrum;
+  o.seed = 5;
+  std::vector<panto::rom::TrainingData> runs;
+  for (double u : {80.0, 120.0}) runs.push_back({"synthetic", SyntheticRun(truth, u, 0.3, 7, 0.0)});
+  const Surrogate s = panto::rom::FitSurrogate(runs, o);
+  ASSERT_FALSE(s.points[0].slow.empty());
   const std::string path = (fs::temp_directory_path() / "panto_surrogate_roundtrip.h5").string();
   panto::rom::WriteSurrogate(path, s);
   const Surrogate r = panto::rom::ReadSurrogate(path);
@@ -223,11 +243,77 @@ TEST(Surrogate, FileRoundTripIsBitForBit) {
     EXPECT_EQ(a.shedding_omega_std, b.shedding_omega_std);
     EXPECT_EQ(a.shedding_amplitude_m2, b.shedding_amplitude_m2);
     EXPECT_EQ(a.motion_explained, b.motion_explained);
+    EXPECT_EQ(a.slow.frequency_per_m, b.slow.frequency_per_m);
+    EXPECT_EQ(a.slow.density, b.slow.density);
   }
+  EXPECT_EQ(r.slow_cut_per_m, s.slow_cut_per_m);
+  EXPECT_EQ(r.slow_seed, s.slow_seed);
   ASSERT_EQ(r.runs.size(), s.runs.size());
   EXPECT_EQ(r.runs[0].case_hash, s.runs[0].case_hash);
   EXPECT_EQ(r.runs[1].case_name, "synthetic_120");
   fs::remove(path);
+}
+
+// The slow band (panto/rom/slow_band.h) of a record with a known broadband slow part: its
+// variance below the cut and the bodies' covariance against the Ornstein-Uhlenbeck process's,
+// G(f) = 4 sigma^2 l / (1 + (2 pi f l)^2), whose integral to the cut c is
+// (2 sigma^2 / pi) atan(2 pi c l).
+TEST(Surrogate, ItsSlowBandIsTheRecordsBroadbandSlowPart) {
+  const Truth truth;
+  const double sigma = 0.01;
+  panto::rom::FitOptions o = KnownOptions();
+  o.slow_band = panto::rom::SlowBand::kSpectrum;
+  o.slow_pairs = 2;
+  std::vector<panto::rom::TrainingData> runs;
+  for (double u : {80.0, 120.0})
+    runs.push_back({"synthetic", SyntheticRun(truth, u, 2.0, 11, 0.0, sigma)});
+  const Surrogate s = panto::rom::FitSurrogate(runs, o);
+  ASSERT_EQ(s.slow_cut_per_m, o.min_shedding_cycles_per_m);
+  const double below = 2.0 / kPi * std::atan(2 * kPi * s.slow_cut_per_m * kSlowLength);
+  for (const auto& p : s.points) {
+    ASSERT_FALSE(p.slow.empty());
+    const Eigen::Vector2d v = panto::rom::SlowBandVariance(p.slow, s.slow_cut_per_m);
+    // 160-240 m of air, 320-480 correlation lengths: the variance's sampling error about 8 %.
+    EXPECT_NEAR(v(0), below * sigma * sigma, 0.2 * below * sigma * sigma) << p.air_speed_mps;
+    EXPECT_NEAR(v(1), 0.5 * below * sigma * sigma, 0.1 * below * sigma * sigma) << p.air_speed_mps;
+    double covariance = 0;
+    const double period = panto::rom::SlowBandPeriodM(s.slow_cut_per_m);
+    for (int k = 1; k / period < s.slow_cut_per_m; ++k)
+      covariance += panto::rom::SlowDensityAt(p.slow, k / period)(0, 1).real() / period;
+    EXPECT_NEAR(covariance, 0.5 * below * sigma * sigma, 0.1 * below * sigma * sigma)
+        << p.air_speed_mps;
+    // The shedding's lines were not moved below the cut, and carry the rest of the variance.
+    for (Eigen::Index k = 0; k < p.shedding_omega.size(); ++k)
+      EXPECT_GE(p.shedding_omega(k), 2 * kPi * s.slow_cut_per_m);
+    for (int b = 0; b < 2; ++b) {
+      double shed = 0;
+      for (int mode = 0; mode < 2; ++mode) shed += 2 * std::norm(truth.amplitude[b][mode]);
+      const double above = (b == 0 ? 1.0 : 0.5) * (1 - below) * sigma * sigma;
+      EXPECT_NEAR(2 * p.shedding_amplitude_m2.row(b).squaredNorm(), shed + above,
+                  0.05 * (shed + above))
+          << "body " << b << " at " << p.air_speed_mps;
+    }
+  }
+}
+
+TEST(Surrogate, TakesOneSkipForAllRunsOrOnePerRun) {
+  const Truth truth;
+  std::vector<panto::rom::TrainingData> runs;
+  for (double u : {80.0, 120.0}) runs.push_back({"synthetic", SyntheticRun(truth, u, 0.3, 7, 0.0)});
+  panto::rom::FitOptions o = KnownOptions();
+  o.run_skip_s = {0.0, 0.1, 0.2};
+  try {
+    panto::rom::FitSurrogate(runs, o);
+    FAIL() << "three skips for two runs were accepted";
+  } catch (const panto::Error& e) {
+    EXPECT_NE(std::string(e.what()).find("--skip gives 3 values for 2 snapshot files"),
+              std::string::npos)
+        << e.what();
+  }
+  o.run_skip_s = {0.0, 0.1};
+  const Surrogate s = panto::rom::FitSurrogate(runs, o);
+  EXPECT_EQ(s.runs[0].samples, 3001);
+  EXPECT_EQ(s.runs[1].samples, 2001);
 }
 
 TEST(Surrogate, RefusesSnapshotsWithNamesItDoesNotKnow) {

@@ -2,6 +2,7 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <complex>
 #include <numbers>
 #include <random>
 #include <vector>
@@ -74,6 +75,45 @@ TEST(WelchPsd, MeanRemovalKeepsTheOffsetOutOfTheSpectrum) {
   double integral = 0;
   for (double d : s.density) integral += d * s.resolution_hz;
   EXPECT_NEAR(integral, 0.5, 0.01);
+}
+
+// The cross spectrum: its auto densities are WelchPsd's, bit for bit, and for one rectangular
+// segment its real part integrates to the covariance (Parseval's identity).
+TEST(WelchCrossSpectrum, AutoDensitiesAreWelchsAndTheCrossIntegratesToTheCovariance) {
+  std::mt19937 rng(5);
+  std::normal_distribution<double> noise(0.0, 1.0);
+  std::vector<double> x(4096), y(4096);
+  for (size_t i = 0; i < x.size(); ++i) {
+    x[i] = noise(rng);
+    y[i] = 0.7 * x[i] + 0.5 * noise(rng);
+  }
+  const WelchOptions hann;
+  const CrossSpectrum c = WelchCrossSpectrum(x, y, 0.01, hann);
+  const Spectrum sx = WelchPsd(x, 0.01, hann), sy = WelchPsd(y, 0.01, hann);
+  ASSERT_EQ(c.xx.size(), sx.density.size());
+  EXPECT_EQ(c.segments, sx.segments);
+  for (size_t k = 0; k < c.xx.size(); ++k) {
+    EXPECT_DOUBLE_EQ(c.xx[k], sx.density[k]) << k;
+    EXPECT_DOUBLE_EQ(c.yy[k], sy.density[k]) << k;
+  }
+  WelchOptions one;
+  one.window = Window::kRectangular;
+  one.segment_s = 1e9;
+  one.detrend_mean = false;
+  const CrossSpectrum r = WelchCrossSpectrum(x, y, 0.01, one);
+  double integral = 0, covariance = 0;
+  for (const std::complex<double>& d : r.xy) integral += d.real() * r.resolution_hz;
+  for (size_t i = 0; i < x.size(); ++i) covariance += x[i] * y[i] / static_cast<double>(x.size());
+  EXPECT_NEAR(integral, covariance, 1e-12 * std::abs(covariance));
+  // A delayed copy: the cross density's phase is 2 pi f tau (X conj(Y), Y = X e^(-i w tau)).
+  std::vector<double> a(8192), d(8192);
+  for (size_t i = 0; i < a.size(); ++i) a[i] = noise(rng);
+  for (size_t i = 0; i < d.size(); ++i) d[i] = i >= 3 ? a[i - 3] : 0.0;
+  WelchOptions w;
+  w.segment_s = 2.56;
+  const CrossSpectrum p = WelchCrossSpectrum(a, d, 0.01, w);
+  for (size_t k = 5; k < 40; k += 7)
+    EXPECT_NEAR(std::arg(p.xy[k]), 2 * std::numbers::pi * p.frequency_hz[k] * 0.03, 0.05) << k;
 }
 
 TEST(WelchOptions, Validation) {

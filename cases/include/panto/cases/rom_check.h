@@ -23,9 +23,13 @@ namespace panto {
 // instead of each run's own statistics stretch: a full-order run still settling from its start
 // past its run.stats_skip_m is compared over the stretch where it has settled. Throws
 // panto::Error when `from_m` leaves fewer than two samples of a run.
+// With `seeds` > 1 each run is rerun (a forced-motion run's record replayed) with that many
+// seeds of the surrogate's slow band (the file's, then the next ones): each row's surrogate
+// value is their mean and its rom_std their standard deviation, the surrogate's own
+// run-to-run spread.
 RomCheckSummary CheckSurrogate(const std::string& model_file,
                                const std::vector<std::string>& run_dirs, const std::string& out_dir,
-                               double from_m = -1.0);
+                               double from_m = -1.0, int seeds = 1);
 
 // The report as Markdown (a table per run).
 std::string RomCheckMarkdown(const RomCheckSummary& s);

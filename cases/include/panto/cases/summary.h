@@ -242,7 +242,9 @@ struct ExcitationSummary {
 // `panto rom check` (panto/cases/rom_check.h): one compared statistic.
 struct RomCheckRow {
   std::string run, quantity, unit;
-  double full_order = 0, rom = 0;
+  double full_order = 0, rom = 0;  // rom: the mean over the slow band's seeds
+  double rom_std = 0;              // their standard deviation (0 for one seed)
+  int seeds = 1;
   double error = 0;      // |rom - full_order| relative to |full_order|, or in `unit` if absolute
   double tolerance = 0;  // on the same scale as error
   bool relative = true;

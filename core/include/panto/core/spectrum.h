@@ -1,6 +1,7 @@
 // Welch's averaged-periodogram estimate of a one-sided power spectral density, on FFTW.
 #pragma once
 
+#include <complex>
 #include <mutex>
 #include <span>
 #include <string>
@@ -36,6 +37,20 @@ struct Spectrum {
 // The density is scaled so that, for a rectangular window and one segment, Parseval's identity
 // sum(density) * df = mean(x^2) holds to round-off; other windows preserve it on average.
 Spectrum WelchPsd(std::span<const double> x, double dt_s, const WelchOptions& options);
+
+// The one-sided cross-spectral densities of two records of one sampling, by the same segments
+// and windows: xx and yy are WelchPsd's densities, xy = 2 E[X conj(Y)] / (fs sum w^2), so that
+// sum(Re xy) * df is the covariance of x and y (Parseval's identity for one rectangular segment).
+struct CrossSpectrum {
+  std::vector<double> frequency_hz;
+  std::vector<double> xx, yy;
+  std::vector<std::complex<double>> xy;
+  int segments = 0;
+  double resolution_hz = 0.0;
+};
+// Preconditions: those of WelchPsd, x.size() == y.size().
+CrossSpectrum WelchCrossSpectrum(std::span<const double> x, std::span<const double> y, double dt_s,
+                                 const WelchOptions& options);
 
 // FFTW's planner is not thread-safe (plans may be executed from any thread, but made and
 // destroyed one at a time): every plan in panto is made and destroyed under this lock, so that

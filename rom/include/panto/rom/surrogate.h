@@ -9,7 +9,10 @@
 //
 //   c_b(s) = cbar_b + sum_i D_bi a_i + sum_ij C_bij x_ij + shedding_b(s),
 //   dx_ij/ds = beta_j (a_i - x_ij)           (lags, beta_j > 0: stable by construction)
-//   shedding_b(s) = sum_k 2 Re(A_bk exp(i omega_k s))     (neutral modes: bounded)
+//   shedding_b(s) = sum_k 2 Re(A_bk exp(i omega_k s)) + slow_b(s)
+//
+// with neutral modes (bounded) above a cut (1 cycle per metre of air by default) and below it a
+// stationary Gaussian realisation slow_b of the measured cross spectra (panto/rom/slow_band.h).
 //
 // The motion part is the air's stiffness and damping on the panhead (Roger's rational form
 // with lag states, the unsteady aerodynamics of flutter analysis); the lag rates beta_j are
@@ -38,6 +41,7 @@
 #include "panto/core/aero.h"
 #include "panto/core/load_models.h"
 #include "panto/core/snapshots.h"
+#include "panto/rom/slow_band.h"
 
 namespace panto::rom {
 
@@ -63,6 +67,7 @@ struct SpeedPoint {
   Eigen::VectorXd shedding_omega;                       // K, rad per metre of air
   Eigen::VectorXd shedding_omega_std;                   // K, the bagged spread
   Eigen::MatrixXcd shedding_amplitude_m2;               // 2 x K
+  SlowSpectrum slow;  // below Surrogate::slow_cut_per_m; empty with --slow-band lines
   // The fit's report, per body: the lift coefficient's std, the fraction of its variance the
   // motion part explains, the residual's std; the DMD's relative residual.
   Eigen::Vector2d lift_std_m2 = Eigen::Vector2d::Zero();
@@ -82,24 +87,39 @@ struct Surrogate {
   std::vector<TrainingRun> runs;
   std::string code_version;
   double fit_wall_s = 0;
+  // The slow band's edge, cycles per metre of air (0: no slow band; its modes are among the
+  // shedding's), and the seed of its realisation's phases.
+  double slow_cut_per_m = 0;
+  unsigned slow_seed = 1;
 
   int lags() const { return static_cast<int>(lag_rates.size()); }
   double min_speed_mps() const { return points.front().air_speed_mps; }
   double max_speed_mps() const { return points.back().air_speed_mps; }
 };
 
+// How the surrogate carries the lift below the shedding's band (the broadband flow's slow part,
+// which the pantograph responds to): as the records' cross spectra (slow_band.h), or as DMD
+// modes kept neutral like the shedding's.
+enum class SlowBand { kSpectrum, kLines };
+
 struct FitOptions {
   int lags = 1;            // lag states per input, >= 0
   int shedding_pairs = 4;  // oscillating modes of the shedding per run, >= 1
-  // Modes below the shedding's band (min_shedding_cycles_per_m): the broadband flow's slow
-  // part, which the pantograph responds to; >= 0.
+  // DMD modes below the shedding's band (min_shedding_cycles_per_m) per run, >= 0: fitted
+  // beside the shedding's so that the slow part does not leak into the motion part; kept in
+  // the model with SlowBand::kLines, replaced by the spectrum with kSpectrum.
   int slow_pairs = 4;
-  int bagging_members = 6;  // optimized DMD fits on random halves, >= 2
+  SlowBand slow_band = SlowBand::kSpectrum;
+  double slow_segment_fraction = 0.5;  // Welch's segments of the slow band, of each record
+  int bagging_members = 6;             // optimized DMD fits on random halves, >= 2
   unsigned seed = 1;
   double skip_s = 0.02;  // leading time of each run left out (the motion's ramp), >= 0
-  int decimate = 4;      // the shedding's DMD takes every n-th sample, >= 1
+  // One skip per run instead (a coupled passage's settling, a forced run's ramp); empty = skip_s.
+  std::vector<double> run_skip_s;
+  int decimate = 4;                        // the shedding's DMD takes every n-th sample, >= 1
   double min_shedding_cycles_per_m = 1.0;  // the shedding's peaks are above this, > 0
   double pool_tolerance = 0.02;  // runs whose air speeds differ less (relative) share a point
+  int threads = 0;               // records fitted at once; 0 = panto's default (DefaultThreads)
   bool IsValid(std::string* error) const;
 };
 
@@ -147,6 +167,7 @@ class SurrogateLoadModel final : public AeroLoadModel {
                     double air_m) const;
 
   Surrogate surrogate_;
+  std::vector<SlowBandSeries> slow_;              // per point, empty series without a slow band
   mutable double below_mps_ = 0, above_mps_ = 0;  // the farthest excursions out of range
 };
 
