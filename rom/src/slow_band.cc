@@ -69,7 +69,13 @@ SlowSpectrum EstimateSlowBand(const Eigen::VectorXd& air_m, const Eigen::MatrixX
 
 SlowSpectrum AverageSlowBands(const std::vector<SlowSpectrum>& bands) {
   PANTO_ASSERT(!bands.empty());
+  // On the finest bins (the longest record's), so that pooling a long record with short ones
+  // keeps its resolution.
   SlowSpectrum out = bands.front();
+  for (const SlowSpectrum& b : bands)
+    if (b.frequency_per_m.size() > 0 &&
+        (out.empty() || b.frequency_per_m(0) < out.frequency_per_m(0)))
+      out = b;
   if (out.empty()) return out;
   out.density.setZero();
   for (const SlowSpectrum& b : bands)

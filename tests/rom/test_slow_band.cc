@@ -118,3 +118,17 @@ TEST(SlowBand, AnEmptyBandGivesNothing) {
   EXPECT_EQ(out[1], 2.0);
   EXPECT_EQ(panto::rom::SlowBandVariance(panto::rom::SlowSpectrum{}, 1.0).norm(), 0.0);
 }
+
+TEST(SlowBand, RecordsPooledKeepTheFinestBins) {
+  // A short record's coarse bins and a long record's fine ones, flat densities 1 and 3.
+  panto::rom::SlowSpectrum coarse, fine;
+  coarse.frequency_per_m = Eigen::VectorXd::LinSpaced(10, 0.1, 1.0);
+  coarse.density = Eigen::MatrixXcd::Constant(3, 10, 1.0);
+  fine.frequency_per_m = Eigen::VectorXd::LinSpaced(100, 0.01, 1.0);
+  fine.density = Eigen::MatrixXcd::Constant(3, 100, 3.0);
+  const panto::rom::SlowSpectrum pooled = panto::rom::AverageSlowBands({coarse, fine});
+  ASSERT_EQ(pooled.frequency_per_m.size(), 100);
+  EXPECT_EQ(pooled.frequency_per_m, fine.frequency_per_m);
+  // Below the coarse record's first bin its density is held: the mean is 2 everywhere.
+  for (Eigen::Index k = 0; k < 100; ++k) EXPECT_NEAR(pooled.density(0, k).real(), 2.0, 1e-12);
+}

@@ -33,7 +33,8 @@ struct SlowSpectrum {
 // `segment_fraction` of the record, half overlapping.
 SlowSpectrum EstimateSlowBand(const Eigen::VectorXd& air_m, const Eigen::MatrixXd& residual,
                               double cut_per_m, double segment_fraction);
-// Several records of one trained speed averaged on the first one's bins.
+// Several records of one trained speed averaged on the finest one's bins (each interpolated
+// there by SlowDensityAt's rule).
 SlowSpectrum AverageSlowBands(const std::vector<SlowSpectrum>& bands);
 
 // The 2 x 2 cross-spectral matrix at f cycles per metre of air: linear between the bins, the
