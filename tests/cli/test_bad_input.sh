@@ -241,6 +241,8 @@ expect_bad rom_fit_bad_slow_band "--slow-band" rom fit "$work/good.h5" --out "$w
 expect_bad rom_fit_skip_per_file "--skip gives 3 values for 2 snapshot files" rom fit "$work/good.h5" "$work/good.h5" --out "$work/model.h5" --skip 0 0.1 0.2
 expect_bad rom_check_no_seeds "--seeds" rom check "$src/data/surrogates/default.h5" "$work/qs60" --out "$work/check_seeds" --seeds 0
 expect_bad rom_seed_negative "aero.rom_seed" run --set run.aero_model=rom --set aero.rom_seed=-1
+expect_bad spanwise_mean_time_zero "coupling.spanwise_mean_time_s" run "$src/data/cases/coupled_open_360.yaml" --set coupling.spanwise_mean_time_s=0
+expect_bad spanwise_length_negative "coupling.spanwise_correlation_length_m" run "$src/data/cases/coupled_open_360.yaml" --set coupling.spanwise_correlation_length_m=-0.1
 expect_bad rom_pod_without_fields "good.h5: 0 stored fields; a POD needs at least 2" rom pod "$work/good.h5" --out "$work/pod"
 expect_bad import_unknown_column "column 'yaw_rad' is not a snapshot input or output" snapshots import "$work/forces.csv" --out "$work/s.h5"
 

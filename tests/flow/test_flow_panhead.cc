@@ -8,6 +8,7 @@
 
 #include "panhead_fixture.h"
 #include "panto/core/error.h"
+#include "panto/core/io.h"
 #include "panto/flow/cfd_aero.h"
 
 namespace panto::flow {
@@ -83,6 +84,86 @@ TEST(CfdAeroLoads, AWindowRepeatedFromTheAcceptedStateGivesTheSameForces) {
   EXPECT_THROW(a.Advance(Window(3e-3, 5e-3, 0.0, 0.0, in), &f), Error);
   a.Accept();
   EXPECT_TRUE(a.Advance(Window(4e-3, 5e-3, 0.002, 0.002, in), &f).ok);
+}
+
+// The correlation-length factor against the double integral of exp(-|z1 - z2| / Lambda) over
+// the span, by the midpoint rule.
+TEST(SpanwiseReduction, IsTheSpanwiseIntegralOfAnExponentialCorrelation) {
+  const double span = 1.2;
+  for (double lambda : {0.05, 0.15, 0.6, 5.0, 1e4}) {
+    const int n = 2000;
+    const double h = span / n;
+    double sum = 0;
+    for (int i = 0; i < n; ++i)
+      for (int j = 0; j < n; ++j) sum += std::exp(-std::abs(i - j) * h / lambda);
+    const double r = std::sqrt(sum * h * h) / span;
+    EXPECT_NEAR(SpanwiseReduction(span, lambda), r, 2e-4) << lambda;
+  }
+  EXPECT_EQ(SpanwiseReduction(span, 0.0), 1.0);
+  EXPECT_NEAR(SpanwiseReduction(1.2, 0.25), 0.58, 0.01);  // 5 strip heights on the strips
+}
+
+// With a correlation length the loads are the running mean plus r times the section's
+// fluctuation about it: the same flow (bodies fixed) gives the section's forces either way, and
+// the loads follow from them window by window; the mean survives a checkpoint.
+TEST(CfdAeroLoads, ASpanwiseCorrelationScalesTheFluctuationsAboutTheRunningMean) {
+  FlowCaseOptions o = CoarsePanheadCase(100.0, 1.8e-5);
+  o.run.dt_s = 1e-4;
+  const InflowState in{100.0, 101325.0, 1.225};
+  SpanwiseOptions spanwise;
+  spanwise.correlation_length_m = 0.25;
+  spanwise.mean_time_s = 2e-3;
+  CfdAeroLoads plain(o, 0.0, in), reduced(o, 0.0, in, 0, 0.0, spanwise);
+  const PanheadGeometry& g = o.mesh.panhead.geometry;
+  const double rs = SpanwiseReduction(g.strip_span_m, 0.25),
+               rb = SpanwiseReduction(g.bracket_span_m, 0.25);
+  ASSERT_LT(rs, 0.7);
+  double mean_s = 0, mean_b = 0;
+  const double a = 1 - std::exp(-1e-3 / 2e-3);
+  double fluctuation = 0;
+  for (int k = 0; k < 8; ++k) {
+    const AeroWindow w = Window(k * 1e-3, (k + 1) * 1e-3, 0.0, 0.0, in);
+    const AeroForces f0 = Advanced(plain, w);
+    if (k == 3) Advanced(reduced, w);  // a coupling iteration: the same window again
+    const AeroForces f1 = Advanced(reduced, w);
+    plain.Accept();
+    reduced.Accept();
+    // Before the repeated window the two flows are the same bit for bit; after it the repeat's
+    // warm start leaves them within the inner tolerance, so the loads are checked against
+    // the model's own section forces.
+    if (k < 3) {
+      EXPECT_EQ(reduced.section_forces().strip_support.y(), f0[AeroBody::kStripSupport]);
+    }
+    const double s = reduced.section_forces().strip_support.y(),
+                 b = reduced.section_forces().bracket.y();
+    if (k == 0) {
+      mean_s = s;
+      mean_b = b;
+    } else {
+      mean_s += a * (s - mean_s);
+      mean_b += a * (b - mean_b);
+    }
+    EXPECT_NEAR(f1[AeroBody::kStripSupport], mean_s + rs * (s - mean_s), 1e-9 * std::abs(s)) << k;
+    EXPECT_NEAR(f1[AeroBody::kBracket], mean_b + rb * (b - mean_b), 1e-9 * std::abs(b) + 1e-12)
+        << k;
+    fluctuation = std::max(fluctuation, std::abs(s - mean_s));
+  }
+  EXPECT_GT(fluctuation, 1.0);  // the start's transient: there is something to scale
+  // A checkpoint carries the running mean.
+  const std::string path =
+      (std::filesystem::temp_directory_path() / "panto_spanwise_checkpoint.h5").string();
+  {
+    Hdf5Writer h5(path);
+    reduced.Save(h5, "/aero");
+    h5.Commit();
+  }
+  CfdAeroLoads restored(o, 0.0, in, 0, 0.0, spanwise);
+  restored.Restore(Hdf5Reader(path), "/aero");
+  std::filesystem::remove(path);
+  const AeroWindow next = Window(8e-3, 9e-3, 0.0, 0.0, in);
+  const AeroForces x = Advanced(reduced, next), y = Advanced(restored, next);
+  EXPECT_EQ(x[AeroBody::kStripSupport], y[AeroBody::kStripSupport]);
+  EXPECT_EQ(x[AeroBody::kBracket], y[AeroBody::kBracket]);
 }
 
 TEST(FlowPanheadMesh, AUsersMshWithTheSameGroupsIsAPanhead) {

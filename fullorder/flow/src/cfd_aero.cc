@@ -35,6 +35,24 @@ void CfdOptions::BindKeys(KeySchema& schema) {
               "cfd: the warm-up's flow step (0: flow.time.dt_s)");
   schema.Integer("coupling.fields_every", &fields_every, Range::AtLeast(0),
                  "cfd: windows between flow fields stored in snapshots.h5 (0: none)");
+  schema.Real("coupling.spanwise_correlation_length_m", &spanwise.correlation_length_m, "m",
+              Range::NonNegative(),
+              "cfd: spanwise correlation length of the section's fluctuating loads (0: coherent "
+              "along the whole span, the section's loads times the spans); > 0 scales each "
+              "body's fluctuation about the running mean by the correlation-length method's "
+              "factor for its span");
+  schema.Real("coupling.spanwise_mean_time_s", &spanwise.mean_time_s, "s", Range::Positive(),
+              "cfd: time constant of the running mean about which the fluctuations are scaled "
+              "(slower changes are taken as coherent)");
+}
+
+double SpanwiseReduction(double span_m, double correlation_length_m) {
+  if (!(correlation_length_m > 0)) return 1.0;
+  const double x = correlation_length_m / span_m;
+  // For a long correlation length 1 - (1 - e^(-1/x)) x cancels to round-off: its series.
+  const double bracket =
+      x > 1e3 ? 1.0 / (2.0 * x) - 1.0 / (6.0 * x * x) : 1.0 - x * (1.0 - std::exp(-1.0 / x));
+  return std::sqrt(std::min(1.0, 2.0 * x * bracket));
 }
 
 bool CfdOptions::IsValid(std::string* error) const {
@@ -70,7 +88,8 @@ FlowCaseOptions CoupledFlowOptions(const CfdOptions& o, const LoadModelContext& 
 }
 
 CfdAeroLoads::CfdAeroLoads(const FlowCaseOptions& options, double warmup_s,
-                           const InflowState& inflow, int fields_every, double warmup_dt_s)
+                           const InflowState& inflow, int fields_every, double warmup_dt_s,
+                           SpanwiseOptions spanwise)
     : options_(options),
       warmup_s_(warmup_s),
       warmup_dt_s_(warmup_dt_s > 0 ? warmup_dt_s : options.run.dt_s),
@@ -120,7 +139,31 @@ CfdAeroLoads::CfdAeroLoads(const FlowCaseOptions& options, double warmup_s,
                 inflow.p_pa);
   solver_->Initialize([w](const Vec2&, double) { return w; }, t0_s);
   accepted_ = solver_->Save();
-  forces_ = PanheadForcesOf(*solver_, options_.mesh.panhead.geometry);
+  forces_ = section_forces_ = PanheadForcesOf(*solver_, options_.mesh.panhead.geometry);
+  PANTO_CHECK(spanwise.correlation_length_m >= 0 && spanwise.mean_time_s > 0,
+              "aero model cfd: coupling.spanwise_correlation_length_m must be >= 0 and "
+              "coupling.spanwise_mean_time_s > 0");
+  spanwise_ = spanwise;
+  const PanheadGeometry& g = options_.mesh.panhead.geometry;
+  reduction_strip_ = SpanwiseReduction(g.strip_span_m, spanwise.correlation_length_m);
+  reduction_bracket_ = SpanwiseReduction(g.bracket_span_m, spanwise.correlation_length_m);
+}
+
+void CfdAeroLoads::ApplySpanwise(double duration_s) {
+  forces_ = section_forces_;
+  if (!(spanwise_.correlation_length_m > 0)) return;
+  if (!mean_started_) {
+    mean_accepted_ = section_forces_;
+    mean_started_ = true;
+  }
+  // The first-order filter's exact step over the window, from the accepted mean.
+  const double a = 1.0 - std::exp(-duration_s / spanwise_.mean_time_s);
+  mean_.strip_support = mean_accepted_.strip_support +
+                        a * (section_forces_.strip_support - mean_accepted_.strip_support);
+  mean_.bracket = mean_accepted_.bracket + a * (section_forces_.bracket - mean_accepted_.bracket);
+  forces_.strip_support = mean_.strip_support +
+                          reduction_strip_ * (section_forces_.strip_support - mean_.strip_support);
+  forces_.bracket = mean_.bracket + reduction_bracket_ * (section_forces_.bracket - mean_.bracket);
 }
 
 double CfdAeroLoads::Fraction(double t) const {
@@ -149,9 +192,18 @@ ModelStatus CfdAeroLoads::Start(AeroForces* forces) {
     bar.emplace("flow warm-up", warmup_s_);
     warmup_bar_ = &*bar;
   }
-  const ModelStatus status = AdvanceInSteps(w, warmup_dt_s_, forces);
+  PanheadForces average;
+  const ModelStatus status = AdvanceInSteps(w, warmup_dt_s_, forces, &average);
   warmup_bar_ = nullptr;
   if (bar) bar->Finish();
+  if (status.ok && spanwise_.correlation_length_m > 0) {
+    // The running mean starts from the warm-up's second half, not its last instant.
+    mean_accepted_ = mean_ = average;
+    mean_started_ = true;
+    ApplySpanwise(0.0);
+    (*forces)[AeroBody::kStripSupport] = forces_.strip_support.y();
+    (*forces)[AeroBody::kBracket] = forces_.bracket.y();
+  }
   if (status.ok) Accept();
   warmup_wall_s_ =
       std::chrono::duration<double>(std::chrono::steady_clock::now() - wall_start).count();
@@ -162,7 +214,8 @@ ModelStatus CfdAeroLoads::Advance(const AeroWindow& window, AeroForces* out) {
   return AdvanceInSteps(window, options_.run.dt_s, out);
 }
 
-ModelStatus CfdAeroLoads::AdvanceInSteps(const AeroWindow& window, double dt_s, AeroForces* out) {
+ModelStatus CfdAeroLoads::AdvanceInSteps(const AeroWindow& window, double dt_s, AeroForces* out,
+                                         PanheadForces* average) {
   const double t0 = window.t_begin_s, t1 = window.t_end_s;
   PANTO_CHECK(t1 > t0,
               "aero model cfd: window [" + FormatReal(t0) + ", " + FormatReal(t1) + "] s is empty");
@@ -218,8 +271,15 @@ ModelStatus CfdAeroLoads::AdvanceInSteps(const AeroWindow& window, double dt_s, 
       return ModelStatus::Failure("the flow failed at t = " + FormatReal(r.time_s) +
                                   " s: " + r.message);
     }
+    if (average && 2 * k > n) {
+      const PanheadForces step_forces = PanheadForcesOf(*solver_, options_.mesh.panhead.geometry);
+      const double weight = 1.0 / static_cast<double>(n - n / 2);
+      average->strip_support += weight * step_forces.strip_support;
+      average->bracket += weight * step_forces.bracket;
+    }
   }
-  forces_ = PanheadForcesOf(*solver_, options_.mesh.panhead.geometry);
+  section_forces_ = PanheadForcesOf(*solver_, options_.mesh.panhead.geometry);
+  ApplySpanwise(t1 - t0);
   *out = AeroForces{};
   (*out)[AeroBody::kStripSupport] = forces_.strip_support.y();
   (*out)[AeroBody::kBracket] = forces_.bracket.y();
@@ -228,6 +288,7 @@ ModelStatus CfdAeroLoads::AdvanceInSteps(const AeroWindow& window, double dt_s, 
 
 void CfdAeroLoads::Accept() {
   accepted_ = solver_->Save();
+  if (mean_started_) mean_accepted_ = mean_;
   warm_t0_ = warm_t1_ = std::numeric_limits<double>::quiet_NaN();  // the next window is new
 }
 
@@ -314,6 +375,10 @@ void CfdAeroLoads::Save(Hdf5Writer& h5, const std::string& g) const {
   h5.WriteScalar(g + "/residual_evaluations",
                  static_cast<double>(evaluations_offset_ + solver_->residual_evaluations()));
   h5.WriteScalar(g + "/warmup_wall_s", warmup_wall_s_);
+  if (mean_started_)
+    h5.WriteVector(g + "/spanwise_mean_n",
+                   {mean_accepted_.strip_support.x(), mean_accepted_.strip_support.y(),
+                    mean_accepted_.bracket.x(), mean_accepted_.bracket.y()});
 }
 
 void CfdAeroLoads::Restore(const Hdf5Reader& h5, const std::string& g) {
@@ -354,6 +419,15 @@ void CfdAeroLoads::Restore(const Hdf5Reader& h5, const std::string& g) {
   evaluations_offset_ =
       static_cast<long>(h5.Scalar(g + "/residual_evaluations")) - solver_->residual_evaluations();
   warmup_wall_s_ = h5.Scalar(g + "/warmup_wall_s");
+  mean_started_ = h5.Has(g + "/spanwise_mean_n");
+  if (mean_started_) {
+    const std::vector<double> m = h5.Vector(g + "/spanwise_mean_n");
+    PANTO_CHECK(m.size() == 4, h5.path(), ": ", g, "/spanwise_mean_n holds ", m.size(),
+                " values, not 4");
+    mean_accepted_.strip_support = Vec2(m[0], m[1]);
+    mean_accepted_.bracket = Vec2(m[2], m[3]);
+    mean_ = mean_accepted_;
+  }
 }
 
 void RegisterCfdLoadModel(LoadModelRegistry& registry) {
@@ -364,7 +438,8 @@ void RegisterCfdLoadModel(LoadModelRegistry& registry) {
   cfd.make_windowed = [](const LoadModelOptions& o, const LoadModelContext& c) {
     const auto& options = static_cast<const CfdOptions&>(o);
     return std::make_unique<CfdAeroLoads>(CoupledFlowOptions(options, c), options.warmup_s,
-                                          c.inflow0, options.fields_every, options.warmup_dt_s);
+                                          c.inflow0, options.fields_every, options.warmup_dt_s,
+                                          options.spanwise);
   };
   registry.Add(std::move(cfd));
 }

@@ -17,6 +17,22 @@
 
 namespace panto::flow {
 
+// From the 2D section's loads to the 3D panhead's (docs/design_notes.md, "From the section to
+// the panhead"). The section's loads times each body's span assume them coherent along the whole
+// span; a bluff body's fluctuating loads lose coherence over a correlation length. With an
+// exponential spanwise correlation exp(-|dz| / Lambda), the spanwise integral of a load whose
+// section std is s has std r s L, with
+//   r^2 = 2 (Lambda / L) [1 - (Lambda / L) (1 - exp(-L / Lambda))]     (r -> 1 as Lambda -> inf)
+// the correlation-length method of wind engineering. Applied to the fluctuations about a
+// running mean (a first-order filter of time constant mean_time_s), below whose frequency
+// 1 / (2 pi mean_time_s) the loads are taken as coherent.
+struct SpanwiseOptions {
+  double correlation_length_m = 0.0;  // Lambda; 0 = coherent along the whole span (no change)
+  double mean_time_s = 0.05;          // the running mean's time constant, > 0
+};
+// r for a body of span `span_m`; 1 for a correlation length of 0 (off).
+double SpanwiseReduction(double span_m, double correlation_length_m);
+
 // The keys of `run.aero_model: cfd` (section `coupling`, beside the coupling driver's).
 struct CfdOptions final : LoadModelOptions {
   // The flow case (a `panto flow` case file with a panhead mesh) whose mesh, numerics,
@@ -29,6 +45,7 @@ struct CfdOptions final : LoadModelOptions {
   // refinement in the window start every level from the same flow at t = 0.
   double warmup_dt_s = 0.0;
   int fields_every = 0;  // windows between flow fields in snapshots.h5; 0: none
+  SpanwiseOptions spanwise;
 
   std::unique_ptr<LoadModelOptions> Clone() const override {
     return std::make_unique<CfdOptions>(*this);
@@ -48,9 +65,12 @@ class CfdAeroLoads final : public WindowedAeroLoadModel {
   // step, which each window is cut into), started at -warmup_s as a uniform flow at `inflow`.
   // The inflow, outflow and far-field states follow each window's inflow. Every
   // `fields_every` windows (0: never) its field goes to the snapshots. Throws panto::Error for
-  // a mesh without the panhead's groups or invalid options.
+  // a mesh without the panhead's groups or invalid options. With `spanwise` on, the loads
+  // returned (and written to the snapshots) are the 3D panhead's: the running mean plus r times
+  // the section's fluctuation about it, r per body (SpanwiseReduction of its span); the mean
+  // starts from the warm-up's second half (or the first window, without a warm-up).
   CfdAeroLoads(const FlowCaseOptions& options, double warmup_s, const InflowState& inflow,
-               int fields_every = 0, double warmup_dt_s = 0.0);
+               int fields_every = 0, double warmup_dt_s = 0.0, SpanwiseOptions spanwise = {});
   // The boundary conditions refer to this object: it stays where it was built.
   CfdAeroLoads(const CfdAeroLoads&) = delete;
   CfdAeroLoads& operator=(const CfdAeroLoads&) = delete;
@@ -80,16 +100,22 @@ class CfdAeroLoads final : public WindowedAeroLoadModel {
   void Save(Hdf5Writer& h5, const std::string& group) const override;
   void Restore(const Hdf5Reader& h5, const std::string& group) override;
 
-  // Drag and lift in newtons after the last Advance.
+  // Drag and lift in newtons after the last Advance (the 3D panhead's with `spanwise` on).
   const PanheadForces& forces() const { return forces_; }
+  // The section's own (span times the 2D forces), whichever `spanwise` is.
+  const PanheadForces& section_forces() const { return section_forces_; }
   const FlowSolver& solver() const { return *solver_; }
   long steps() const { return steps_; }
   long steps_not_converged() const { return not_converged_; }
   long halved_updates() const { return halved_updates_; }
 
  private:
-  // Advance with flow steps no longer than `dt_s`.
-  ModelStatus AdvanceInSteps(const AeroWindow& window, double dt_s, AeroForces* forces);
+  // Advance with flow steps no longer than `dt_s`. With `average` the section's forces of the
+  // second half of the steps are averaged into it.
+  ModelStatus AdvanceInSteps(const AeroWindow& window, double dt_s, AeroForces* forces,
+                             PanheadForces* average = nullptr);
+  // forces_ from section_forces_ (SpanwiseOptions) for a window of `duration_s`.
+  void ApplySpanwise(double duration_s);
   // The window being advanced, read by the boundary conditions at time t.
   InflowState InflowAt(double t) const;
   double Fraction(double t) const;
@@ -107,7 +133,12 @@ class CfdAeroLoads final : public WindowedAeroLoadModel {
   std::vector<Eigen::Matrix4Xd> last_states_;
   std::vector<double> reference_norms_;
   double warm_t0_ = std::numeric_limits<double>::quiet_NaN(), warm_t1_ = warm_t0_;
-  PanheadForces forces_;
+  PanheadForces forces_, section_forces_;
+  SpanwiseOptions spanwise_;
+  double reduction_strip_ = 1.0, reduction_bracket_ = 1.0;
+  // The running mean at the accepted state and after the last Advance.
+  PanheadForces mean_accepted_, mean_;
+  bool mean_started_ = false;
   long steps_ = 0, not_converged_ = 0, halved_updates_ = 0;
   // Residual evaluations before this solver was made (a resumed run's earlier part).
   long evaluations_offset_ = 0;
