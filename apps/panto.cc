@@ -703,10 +703,6 @@ int main(int argc, char** argv) {
     if (rom_fit->parsed()) {
       fit_options.slow_band =
           slow_band == "lines" ? panto::rom::SlowBand::kLines : panto::rom::SlowBand::kSpectrum;
-      if (fit_options.run_skip_s.size() == 1) {
-        fit_options.skip_s = fit_options.run_skip_s.front();
-        fit_options.run_skip_s.clear();
-      }
       return RomFit(rom_inputs, rom_out, fit_options);
     }
     if (import->parsed()) {

@@ -434,8 +434,8 @@ Surrogate FitSurrogate(const std::vector<TrainingData>& runs, const FitOptions& 
   auto say = [&](const std::string& line) {
     if (progress) progress(line);
   };
-  PANTO_CHECK(o.run_skip_s.empty() || o.run_skip_s.size() == runs.size(), "rom fit: --skip gives ",
-              o.run_skip_s.size(), " values for ", runs.size(),
+  PANTO_CHECK(o.run_skip_s.size() <= 1 || o.run_skip_s.size() == runs.size(),
+              "rom fit: --skip gives ", o.run_skip_s.size(), " values for ", runs.size(),
               " snapshot files; give one for all or one per file");
   const int threads = ResolveThreads(o.threads);
   Surrogate sur;
@@ -446,7 +446,9 @@ Surrogate FitSurrogate(const std::vector<TrainingData>& runs, const FitOptions& 
   std::vector<Record> records;
   for (size_t i = 0; i < runs.size(); ++i) {
     const TrainingData& run = runs[i];
-    const double skip = o.run_skip_s.empty() ? o.skip_s : o.run_skip_s[i];
+    const double skip = o.run_skip_s.empty()       ? o.skip_s
+                        : o.run_skip_s.size() == 1 ? o.run_skip_s.front()
+                                                   : o.run_skip_s[i];
     records.push_back(MakeRecord(run, skip, sur.reference_length_m));
     const Record& r = records.back();
     TrainingRun t;

@@ -36,13 +36,23 @@ void ShedAt(const SpeedPoint& p, double air_m, double shed[kSurrogateBodies]) {
 
 }  // namespace
 
-SurrogateLoadModel::SurrogateLoadModel(Surrogate surrogate) : surrogate_(std::move(surrogate)) {
-  PANTO_ASSERT(!surrogate_.points.empty());
+std::shared_ptr<const SurrogateLoadModel::Realisation> SurrogateLoadModel::Realise(
+    const Surrogate& s) {
   // Each point's slow band its own realisation (independent phases: the interpolation's
   // square-root weights then interpolate its variance, as for the shedding).
-  for (size_t i = 0; i < surrogate_.points.size(); ++i)
-    slow_.emplace_back(surrogate_.points[i].slow, surrogate_.slow_cut_per_m,
-                       surrogate_.slow_seed + 7919u * static_cast<unsigned>(i + 1));
+  auto slow = std::make_shared<Realisation>();
+  for (size_t i = 0; i < s.points.size(); ++i)
+    slow->emplace_back(s.points[i].slow, s.slow_cut_per_m,
+                       s.slow_seed + 7919u * static_cast<unsigned>(i + 1));
+  return slow;
+}
+
+SurrogateLoadModel::SurrogateLoadModel(Surrogate surrogate)
+    : SurrogateLoadModel(surrogate, Realise(surrogate)) {}
+
+SurrogateLoadModel::SurrogateLoadModel(Surrogate surrogate, std::shared_ptr<const Realisation> slow)
+    : surrogate_(std::move(surrogate)), slow_(std::move(slow)) {
+  PANTO_ASSERT(!surrogate_.points.empty() && slow_ && slow_->size() == surrogate_.points.size());
 }
 
 void SurrogateLoadModel::Bracket(double u, int* lower, double* weight) const {
@@ -86,10 +96,10 @@ AeroForces SurrogateLoadModel::Forces(const AeroKinematics& k, const InflowState
   double shed_a[kSurrogateBodies] = {}, shed_b[kSurrogateBodies] = {};
   if (lag_states) {
     ShedAt(a, air_m, shed_a);
-    slow_[static_cast<size_t>(i)].AddAt(air_m, shed_a);
+    (*slow_)[static_cast<size_t>(i)].AddAt(air_m, shed_a);
     if (w > 0) {
       ShedAt(b, air_m, shed_b);
-      slow_[static_cast<size_t>(i + 1)].AddAt(air_m, shed_b);
+      (*slow_)[static_cast<size_t>(i + 1)].AddAt(air_m, shed_b);
     }
   }
   for (int body = 0; body < kSurrogateBodies; ++body) {
@@ -225,13 +235,18 @@ struct RomOptions final : LoadModelOptions {
   }
 };
 
-// The surrogate of a file, read once per process and copied from memory after: a sweep builds
-// hundreds of rom models from one file, on several threads, and HDF5 (Debian's serial build)
-// must not be entered from two threads at once. The key holds the file's size and time, so a
-// file rewritten by `panto rom fit` is read again.
-Surrogate CachedSurrogate(const std::string& path) {
+// The surrogate of a file with the slow-band seed `seed` (0: the file's), read and realised
+// once per process and copied from memory after: a sweep builds hundreds of rom models from one
+// file, on several threads, and HDF5 (Debian's serial build) must not be entered from two
+// threads at once, and the realisation costs several milliseconds a model. The key holds the
+// file's size and time, so a file rewritten by `panto rom fit` is read again.
+std::unique_ptr<SurrogateLoadModel> CachedModel(const std::string& path, unsigned seed) {
+  struct Entry {
+    Surrogate surrogate;
+    std::map<unsigned, std::shared_ptr<const SurrogateLoadModel::Realisation>> realised;
+  };
   static std::mutex mutex;
-  static std::map<std::string, Surrogate> cache;
+  static std::map<std::string, Entry> cache;
   const std::lock_guard<std::mutex> lock(mutex);
   std::error_code ec;
   const auto size = fs::file_size(path, ec);
@@ -239,8 +254,12 @@ Surrogate CachedSurrogate(const std::string& path) {
   const std::string key = fs::absolute(path).string() + "|" + std::to_string(size) + "|" +
                           std::to_string(static_cast<long long>(time));
   auto it = cache.find(key);
-  if (it == cache.end()) it = cache.emplace(key, ReadSurrogate(path)).first;
-  return it->second;
+  if (it == cache.end()) it = cache.emplace(key, Entry{ReadSurrogate(path), {}}).first;
+  Surrogate surrogate = it->second.surrogate;
+  if (seed > 0) surrogate.slow_seed = seed;
+  auto& slow = it->second.realised[surrogate.slow_seed];
+  if (!slow) slow = SurrogateLoadModel::Realise(surrogate);
+  return std::make_unique<SurrogateLoadModel>(std::move(surrogate), slow);
 }
 
 }  // namespace
@@ -259,9 +278,7 @@ void RegisterRomLoadModels(LoadModelRegistry& registry) {
     PANTO_CHECK(fs::exists(path), "aero.rom_file = ", file.empty() ? "(default)" : file, ": ", path,
                 " does not exist",
                 file.empty() ? " (bash scripts/train_default_rom.sh regenerates it)" : "");
-    Surrogate surrogate = CachedSurrogate(path);
-    if (options.seed > 0) surrogate.slow_seed = static_cast<unsigned>(options.seed);
-    return std::make_unique<SurrogateLoadModel>(std::move(surrogate));
+    return CachedModel(path, static_cast<unsigned>(options.seed));
   };
   registry.Add(std::move(rom));
 }

@@ -114,7 +114,8 @@ struct FitOptions {
   int bagging_members = 6;             // optimized DMD fits on random halves, >= 2
   unsigned seed = 1;
   double skip_s = 0.02;  // leading time of each run left out (the motion's ramp), >= 0
-  // One skip per run instead (a coupled passage's settling, a forced run's ramp); empty = skip_s.
+  // Instead: one skip for every run, or one per run (a coupled passage's settling, a forced
+  // run's ramp); empty = skip_s.
   std::vector<double> run_skip_s;
   int decimate = 4;                        // the shedding's DMD takes every n-th sample, >= 1
   double min_shedding_cycles_per_m = 1.0;  // the shedding's peaks are above this, > 0
@@ -148,7 +149,12 @@ std::string DescribeSurrogate(const Surrogate& s);
 // then the metres of air passed.
 class SurrogateLoadModel final : public AeroLoadModel {
  public:
+  // Each point's slow-band realisation: made from the surrogate (its slow_seed), or shared
+  // with other models of the same surrogate and seed (a sweep's runs), as Realise made it.
+  using Realisation = std::vector<SlowBandSeries>;  // per point
   explicit SurrogateLoadModel(Surrogate surrogate);
+  SurrogateLoadModel(Surrogate surrogate, std::shared_ptr<const Realisation> slow);
+  static std::shared_ptr<const Realisation> Realise(const Surrogate& surrogate);
   std::string name() const override { return "rom"; }
   AeroForces Evaluate(double t_s, double x_m, const AeroKinematics& kinematics,
                       const InflowState& inflow) const override;
@@ -167,7 +173,7 @@ class SurrogateLoadModel final : public AeroLoadModel {
                     double air_m) const;
 
   Surrogate surrogate_;
-  std::vector<SlowBandSeries> slow_;              // per point, empty series without a slow band
+  std::shared_ptr<const Realisation> slow_;       // empty series without a slow band
   mutable double below_mps_ = 0, above_mps_ = 0;  // the farthest excursions out of range
 };
 
