@@ -12,8 +12,9 @@
 #
 # runs 150 convective times (t U / D); summary.json reports strouhal, cd_mean and cl_rms over
 # the last 100 (about 13 shedding periods). Finer and coarser meshes and a halved step are
-# chosen with --set flow.mesh.square.* and flow.time.dt_s. Not yet verified: a step of this
-# mesh's start costs about 15 s on one thread (docs/verification.md, "The square cylinder").
+# chosen with --set flow.mesh.square.* and flow.time.dt_s; scripts/square_cylinder_ladder.sh
+# runs the three meshes and the halved step and checks them. About 1.5 h on one thread
+# (docs/verification.md, "The square cylinder": two coarser meshes and a halved step so far).
 flow:
   mesh:
     source: square_cylinder
@@ -49,6 +50,9 @@ flow:
     # The shear layers leave the corners as near-discontinuities: without a limiter a coarser
     # mesh of this case reached a negative pressure at the rear corner after 8 ms.
     limiter: venkatakrishnan
+    # Kept from the third inner iteration on: recomputed every iteration it switched back and
+    # forth and most steps ended at max_inner (docs/verification.md, "The square cylinder").
+    freeze_limiter_after: 3
   time:
     scheme: bdf2_dual_time
     preconditioner: sparse_lu     # 5 um wall cells beside 0.1-0.5 mm ones along the sides

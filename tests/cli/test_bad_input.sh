@@ -148,6 +148,7 @@ YAML
 expect_bad flow_missing_group "group 'top' has no condition" flow "$work/no_top.yaml"
 expect_bad flow_unknown_group "has no boundary group 'lid'" flow "$work/lid.yaml"
 expect_bad flow_negative_viscosity "flow.gas.viscosity_pa_s = -1" flow "$work/channel.yaml" --set flow.gas.viscosity_pa_s=-1
+expect_bad flow_negative_limiter_freeze "flow.numerics.freeze_limiter_after = -1" flow "$work/channel.yaml" --set flow.numerics.freeze_limiter_after=-1
 expect_bad flow_missing_msh "no_such.msh: no such mesh file" flow "$work/no_msh.yaml"
 expect_bad flow_inverted_cell "is inverted" flow "$work/inverted.yaml"
 expect_bad flow_probe_outside "probe 0 at (5, 5) m is outside the mesh" flow "$work/channel.yaml" --set "flow.output.probes_m=[5, 5]"

@@ -148,5 +148,59 @@ TEST(SparseLuPreconditioner, AKeptFactorisationStillConverges) {
   EXPECT_NEAR(cd_kept, cd_fresh, 1e-3 * cd_fresh);
 }
 
+// The limiter kept for the rest of a step after a few inner iterations
+// (flow.numerics.freeze_limiter_after): on a coarse square cylinder at Re 21 400 (890 cells,
+// SA-neg, Venkatakrishnan's limiter, the case's 5 um-scaled wall layers coarsened), the
+// impulsive start's first 20 steps. Recomputed at every iteration the limiter switches with the
+// corners' shear layers and about half the steps end at max_inner (10); kept from the third
+// iteration on, every step reaches the inner tolerance, in fewer iterations.
+FlowRunResult RunTinySquareCylinder(int freeze_after) {
+  const std::vector<std::string> overrides = {
+      "flow.mesh.square.cells_side=8",
+      "flow.mesh.square.layers=8",
+      "flow.mesh.square.first_cell_m=2e-5",
+      "flow.mesh.square.corner_cell_m=5e-4",
+      "flow.mesh.square.near_size_m=3e-3",
+      "flow.mesh.square.far_size_m=2e-2",
+      "flow.mesh.square.upstream_m=0.05",
+      "flow.mesh.square.downstream_m=0.08",
+      "flow.mesh.square.half_height_m=0.05",
+      "flow.mesh.square.wake_length_m=0.04",
+      "flow.time.threads=1",
+      "flow.time.end_time_s=0.0005",
+      "flow.output.statistics_start_s=0",
+      "flow.output.fields_every_s=0",
+      "flow.numerics.freeze_limiter_after=" + std::to_string(freeze_after)};
+  const FlowCase c =
+      LoadFlowCase(PANTO_SOURCE_DIR "/data/cases/flow_square_cylinder_re21400.yaml", overrides);
+  const auto dir = std::filesystem::temp_directory_path() /
+                   ("panto_tiny_square_" + std::to_string(freeze_after));
+  FlowRunResult r = RunFlowCase(c, dir.string(), false);
+  std::filesystem::remove_all(dir);
+  return r;
+}
+
+TEST(FrozenLimiter, ConvergesTheStepsASwitchingLimiterStalls) {
+  const FlowRunResult switching = RunTinySquareCylinder(0);
+  const FlowRunResult frozen = RunTinySquareCylinder(3);
+  ASSERT_TRUE(switching.ok()) << switching.summary.outcome.failure;
+  ASSERT_TRUE(frozen.ok()) << frozen.summary.outcome.failure;
+  for (const auto* r : {&switching, &frozen})
+    std::printf(
+        "limiter %s: %d cells, %zu steps, %d at max_inner, %.2f inner iterations a step, "
+        "mean drag coefficient %.5f\n",
+        r == &frozen ? "kept after 3 iterations" : "recomputed every iteration", r->summary.cells,
+        r->summary.steps, r->summary.steps_not_converged, r->summary.inner_iterations_mean,
+        r->summary.drag_coefficient);
+  EXPECT_EQ(frozen.summary.steps, 20u);
+  EXPECT_EQ(frozen.summary.steps_not_converged, 0);
+  EXPECT_GT(switching.summary.steps_not_converged, 0);
+  EXPECT_LT(frozen.summary.inner_iterations_mean, switching.summary.inner_iterations_mean - 2.0);
+  // The two start-ups' mean drag over the 20 steps, 0.5 ms of an impulsive start: the same
+  // flow to within what the unconverged steps leave (measured: 0.3 % apart).
+  EXPECT_NEAR(frozen.summary.drag_coefficient, switching.summary.drag_coefficient,
+              0.02 * std::fabs(switching.summary.drag_coefficient));
+}
+
 }  // namespace
 }  // namespace panto::flow

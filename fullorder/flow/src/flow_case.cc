@@ -94,6 +94,11 @@ void BindKeys(KeySchema& schema, FlowCaseOptions* o) {
                 "slope limiter of the reconstruction");
   schema.Real("flow.numerics.venkatakrishnan_k", &n->venkatakrishnan_k, "", Range::Positive(),
               "Venkatakrishnan's K: larger limits less in smooth regions");
+  schema.Integer("flow.numerics.freeze_limiter_after", &n->freeze_limiter_after,
+                 Range::NonNegative(),
+                 "dual time: inner iterations after which a step keeps its limiter for the rest "
+                 "of the step, so that Newton's iterations see a differentiable residual (0: "
+                 "never)");
   schema.Bool("flow.numerics.low_mach_fix", &n->low_mach_fix,
               "Rieper's low-Mach correction of Roe's dissipation");
   TimeOptions* t = &o->flow.time;

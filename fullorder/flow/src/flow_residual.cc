@@ -411,7 +411,8 @@ void FlowSolver::Evaluate(const Eigen::Matrix4Xd& u, double t, Eigen::Matrix4Xd&
   if (options_.numerics.second_order || options_.gas.viscous()) ComputeGradients();
   // The Krylov solver's difference quotients keep the limiter of the state they perturb:
   // smoother products, and a sixth of the residual's cost saved.
-  if (options_.numerics.second_order && !freeze_limiter_) ComputeLimiters();
+  if (options_.numerics.second_order && !freeze_limiter_ && !step_limiter_frozen_)
+    ComputeLimiters();
   ComputeFluxes();
   GatherResidual(r);
 }

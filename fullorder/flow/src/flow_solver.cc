@@ -65,6 +65,9 @@ bool FlowOptions::IsValid(std::string* error) const {
   if (!(numerics.venkatakrishnan_k > 0))
     return fail("flow.numerics.venkatakrishnan_k = " + FormatReal(numerics.venkatakrishnan_k) +
                 ": must be > 0");
+  if (numerics.freeze_limiter_after < 0)
+    return fail("flow.numerics.freeze_limiter_after = " +
+                std::to_string(numerics.freeze_limiter_after) + ": must be >= 0");
   if (!(time.pseudo_cfl > 0))
     return fail("flow.time.pseudo_cfl = " + FormatReal(time.pseudo_cfl) + ": must be > 0");
   if (time.max_inner < 1)

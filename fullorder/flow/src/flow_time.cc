@@ -470,6 +470,7 @@ void FlowSolver::FinishDualTimeStep(double dt, double t_new) {
 
 StepReport FlowSolver::FailStep(int iteration, StepReport report) {
   factorised_ = false;  // the retry starts from the step's own state
+  step_limiter_frozen_ = false;
   u_ = u_n_;
   if (options_.turbulence.active()) {
     nt_ = nt_n_;
@@ -494,7 +495,17 @@ StepReport FlowSolver::StepDualTime(double dt) {
   const double tolerance = options_.time.inner_tolerance;
   double norm0 = 0, norm = 0, nt_norm0 = 0, nt_norm = 0;
   int iteration = 0;
+  // The limiter switches wherever an extremum of the reconstruction moves past a face, so an
+  // inner iteration's residual is not differentiable there, and Newton's iterations can cycle
+  // among the switches' sides instead of converging. Kept from `freeze_limiter_after` on, the
+  // step converges to the residual of the limiter it last saw (as FUN3D and SU2 freeze theirs).
+  const int freeze_after =
+      options_.numerics.second_order && options_.numerics.limiter != LimiterKind::kNone
+          ? options_.numerics.freeze_limiter_after
+          : 0;
+  step_limiter_frozen_ = false;
   for (;; ++iteration) {
+    if (freeze_after > 0 && iteration == freeze_after) step_limiter_frozen_ = true;
     if (turbulent) ComputeEddyViscosity();
     UnsteadyResidual(u_, t_new, residual_);
     norm = UnsteadyNorm(residual_);
@@ -547,6 +558,7 @@ StepReport FlowSolver::StepDualTime(double dt) {
     }
     if (!ApplyInnerUpdate(&report)) return FailStep(iteration, report);
   }
+  step_limiter_frozen_ = false;
   report.inner_iterations = iteration;
   report.krylov_iterations = static_cast<int>(krylov_iterations_ - krylov_before);
   report.residual_drop = norm0 > 0 ? norm / norm0 : 0.0;

@@ -61,7 +61,10 @@ struct NumericsOptions {
   bool second_order = true;  // linear reconstruction; false = first order
   LimiterKind limiter = LimiterKind::kVenkatakrishnan;
   double venkatakrishnan_k = 5.0;  // > 0; larger limits less in smooth regions
-  bool low_mach_fix = true;        // Rieper's correction of Roe's dissipation
+  // Dual time: after this many inner iterations of a step its limiter is kept for the rest of
+  // the step, so that the step solves a differentiable residual (0: recomputed every time).
+  int freeze_limiter_after = 0;
+  bool low_mach_fix = true;  // Rieper's correction of Roe's dissipation
 };
 
 struct TimeOptions {
@@ -307,7 +310,8 @@ class FlowSolver {
   } bdf2_;
   long krylov_iterations_ = 0;
   long evaluations_ = 0;
-  bool freeze_limiter_ = false;  // Evaluate keeps limiter_ (Krylov difference quotients)
+  bool freeze_limiter_ = false;       // Evaluate keeps limiter_ (Krylov difference quotients)
+  bool step_limiter_frozen_ = false;  // ... and for the rest of this step (freeze_limiter_after)
   std::vector<Eigen::Matrix4Xd> krylov_v_, krylov_z_;
   Eigen::Matrix4Xd krylov_weight_, stage_rhs_, u_base_, residual_base_;
   Eigen::MatrixXd h_;                           // GMRES's Hessenberg matrix, rotated to triangular
