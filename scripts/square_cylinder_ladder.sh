@@ -40,7 +40,7 @@ for level in $levels; do
   if finished "$out/$level"; then echo "== $level: kept ($out/$level)" >&2; continue; fi
   read -r side layers first corner near far <<<"${meshes[$mesh]}"
   echo "== $level: $side cells a side, $layers layers, first cell $first m, step $step s" >&2
-  "$panto" flow "$case_file" --quiet --out "$out/$level" \
+  "$panto" flow "$case_file" --out "$out/$level" \
     --set flow.mesh.square.cells_side="$side" --set flow.mesh.square.layers="$layers" \
     --set flow.mesh.square.first_cell_m="$first" --set flow.mesh.square.corner_cell_m="$corner" \
     --set flow.mesh.square.near_size_m="$near" --set flow.mesh.square.far_size_m="$far" \

@@ -150,7 +150,7 @@ TEST(SparseLuPreconditioner, AKeptFactorisationStillConverges) {
 
 // The limiter kept for the rest of a step after a few inner iterations
 // (flow.numerics.freeze_limiter_after): on a coarse square cylinder at Re 21 400 (890 cells,
-// SA-neg, Venkatakrishnan's limiter, the case's 5 um-scaled wall layers coarsened), the
+// SA-neg, Venkatakrishnan's limiter, the case's wall layers coarsened to 20 um first cells), the
 // impulsive start's first 20 steps. Recomputed at every iteration the limiter switches with the
 // corners' shear layers and about half the steps end at max_inner (10); kept from the third
 // iteration on, every step reaches the inner tolerance, in fewer iterations.
