@@ -499,10 +499,8 @@ StepReport FlowSolver::StepDualTime(double dt) {
   // inner iteration's residual is not differentiable there, and Newton's iterations can cycle
   // among the switches' sides instead of converging. Kept from `freeze_limiter_after` on, the
   // step converges to the residual of the limiter it last saw (as FUN3D and SU2 freeze theirs).
-  const int freeze_after =
-      options_.numerics.second_order && options_.numerics.limiter != LimiterKind::kNone
-          ? options_.numerics.freeze_limiter_after
-          : 0;
+  // (A first-order scheme has no limiter, and `none`'s is all ones: keeping either is a no-op.)
+  const int freeze_after = options_.numerics.freeze_limiter_after;
   step_limiter_frozen_ = false;
   for (;; ++iteration) {
     if (freeze_after > 0 && iteration == freeze_after) step_limiter_frozen_ = true;
