@@ -256,8 +256,21 @@ void PrintFlow(const panto::FlowRunSummary& s) {
 }
 
 int Flow(const std::string& case_path, const std::vector<std::string>& overrides,
-         std::string out_dir, bool quiet) {
-  const panto::flow::FlowCase c = panto::flow::LoadFlowCase(case_path, overrides);
+         std::string out_dir, bool quiet, const std::string& resume_dir) {
+  panto::flow::FlowCase c;
+  if (!resume_dir.empty()) {
+    // The case and overrides the checkpoint was written for, as they were.
+    PANTO_CHECK(case_path.empty() && overrides.empty() && out_dir.empty(),
+                "--resume takes the case, overrides and directory from the checkpoint: give none");
+    const panto::CheckpointCase saved = panto::ReadCheckpointCase(resume_dir);
+    c = panto::flow::LoadFlowCase(saved.source, saved.overrides);
+    PANTO_CHECK(c.text == saved.text, resume_dir, "/.partial/checkpoint.h5: the case file ",
+                saved.source, " has changed since the checkpoint was written");
+    out_dir = resume_dir;
+    if (!quiet) std::printf("resuming %s from t = %.6g s\n", resume_dir.c_str(), saved.time_s);
+  } else {
+    c = panto::flow::LoadFlowCase(case_path, overrides);
+  }
   if (out_dir.empty()) out_dir = (std::filesystem::path("out") / (c.name + "_flow")).string();
   if (!quiet) {
     std::printf("panto flow: case %s (%s)\neffective parameters:\n%s", c.name.c_str(),
@@ -272,7 +285,8 @@ int Flow(const std::string& case_path, const std::vector<std::string>& overrides
     return kExitFailure;
   }
   const panto::FlowRunResult r =
-      panto::RunFlowCase(c, out_dir, /*progress=*/!quiet, inflow.flow.get());
+      panto::RunFlowCase(c, out_dir, /*progress=*/!quiet, inflow.flow.get(),
+                         /*resume=*/!resume_dir.empty());
   PrintFlow(r.summary);
   std::printf("wrote %s/\n", out_dir.c_str());
   return r.ok() ? 0 : kExitFailure;
@@ -516,12 +530,17 @@ int main(int argc, char** argv) {
   tunnel->add_flag("--quiet,-q", quiet, "Print only the brief report");
 
   auto* flow = app.add_subcommand("flow", "Run a 2D flow case alone (forces, probes, fields)");
-  flow->add_option("case", case_path, "Flow case file (YAML with a flow: section)")
-      ->required()
-      ->check(CLI::ExistingFile);
+  auto* flow_case =
+      flow->add_option("case", case_path, "Flow case file (YAML with a flow: section)")
+          ->check(CLI::ExistingFile);
   flow->add_option("--out,-o", out_dir, "Output directory (default: out/<case name>_flow)");
   flow->add_option("--set,-s", overrides, "Override a key: --set flow.time.dt_s=1e-4")->take_all();
   flow->add_flag("--quiet,-q", quiet, "Print only the brief report");
+  std::string flow_resume_dir;
+  flow->add_option("--resume", flow_resume_dir,
+                   "Continue a stopped run from DIR/.partial/checkpoint.h5 "
+                   "(flow.output.checkpoint_every_s > 0)")
+      ->check(CLI::ExistingDirectory);
 
   auto* excite = app.add_subcommand(
       "excite", "Run a windowed aerodynamic model under prescribed panhead motion (snapshots.h5)");
@@ -699,7 +718,11 @@ int main(int argc, char** argv) {
     if (run->parsed()) return Run(case_path, overrides, out_dir, quiet, resume_dir);
     if (track->parsed()) return Track(case_path, overrides, out_dir, quiet);
     if (tunnel->parsed()) return Tunnel(case_path, overrides, out_dir, quiet);
-    if (flow->parsed()) return Flow(case_path, overrides, out_dir, quiet);
+    if (flow->parsed()) {
+      if (flow_resume_dir.empty() && !*flow_case)
+        throw panto::Error("panto flow: give a case file, or --resume DIR");
+      return Flow(case_path, overrides, out_dir, quiet, flow_resume_dir);
+    }
     if (rom_fit->parsed()) {
       fit_options.slow_band =
           slow_band == "lines" ? panto::rom::SlowBand::kLines : panto::rom::SlowBand::kSpectrum;

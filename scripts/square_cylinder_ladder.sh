@@ -12,7 +12,9 @@
 #
 # LEVELS picks the runs (default: all of "coarse medium case case_half"; a name with _half is
 # that mesh with flow.time.dt_s halved). Runs already finished in OUT_DIR are kept, so the
-# ladder can be run a level at a time. One thread each (PANTO_ARGS may set
+# ladder can be run a level at a time, and a run that was stopped (killed, or the machine went
+# down) continues from its last checkpoint (every 2 ms of flow, `panto flow --resume`) when the
+# script is run again. One thread each (PANTO_ARGS may set
 # flow.time.threads): about 23 min (coarse, 7 226 cells) and 70 min (medium) on this machine,
 # the case's mesh and the halved steps longer (docs/verification.md, "The square cylinder").
 #
@@ -38,13 +40,19 @@ for level in $levels; do
   step=$dt
   [ "$level" != "$mesh" ] && step=$(python3 -c "print($dt / 2)")
   if finished "$out/$level"; then echo "== $level: kept ($out/$level)" >&2; continue; fi
+  if [ -f "$out/$level/.partial/checkpoint.h5" ]; then
+    echo "== $level: resumed from its checkpoint" >&2
+    "$panto" flow --resume "$out/$level"
+    continue
+  fi
   read -r side layers first corner near far <<<"${meshes[$mesh]}"
   echo "== $level: $side cells a side, $layers layers, first cell $first m, step $step s" >&2
   "$panto" flow "$case_file" --out "$out/$level" \
     --set flow.mesh.square.cells_side="$side" --set flow.mesh.square.layers="$layers" \
     --set flow.mesh.square.first_cell_m="$first" --set flow.mesh.square.corner_cell_m="$corner" \
     --set flow.mesh.square.near_size_m="$near" --set flow.mesh.square.far_size_m="$far" \
-    --set flow.time.dt_s="$step" --set flow.output.fields_every_s=0 --set flow.time.threads=1 "$@"
+    --set flow.time.dt_s="$step" --set flow.output.fields_every_s=0 --set flow.time.threads=1 \
+    --set flow.output.checkpoint_every_s=0.002 "$@"
 done
 python3 - "$out" <<'PY'
 import json, os, sys

@@ -7,6 +7,7 @@
 #include <filesystem>
 #include <memory>
 #include <numbers>
+#include <optional>
 
 #include "panto/cases/summary_json.h"
 #include "panto/core/error.h"
@@ -184,7 +185,103 @@ struct StepLog {
   int unconverged = 0, max_inner = 0, halved_updates = 0;
   long total_inner = 0;
   std::string failure;
+  // The run before a resume: the solver's counters and wall time, which a resumed solver starts
+  // again from zero.
+  long evaluations_before = 0, factorisations_before = 0;
+  double wall_before_s = 0;
+  double resumed_from_s = -1;  // < 0: not resumed
 };
+
+// The snapshots written so far and the time of the next one.
+struct SnapshotLog {
+  std::vector<std::pair<double, std::string>> files;
+  double next_s = 0;
+};
+
+constexpr const char* kFlowCheckpointFile = "checkpoint.h5";
+
+// The columns a checkpoint keeps of the record, under /record/<name>_<k>.
+std::vector<std::pair<std::string, std::vector<std::vector<double>>*>> RecordColumns(
+    FlowRecord* r) {
+  return {{"force", &r->force_cols},
+          {"panhead", &r->panhead_cols},
+          {"plunge", &r->plunge_cols},
+          {"inflow", &r->inflow_cols},
+          {"probe", &r->probe_cols}};
+}
+std::vector<std::pair<std::string, std::vector<double>*>> StepColumns(StepLog* l) {
+  return {{"t", &l->t},
+          {"inner", &l->inner},
+          {"krylov", &l->krylov},
+          {"drop", &l->drop},
+          {"norm", &l->norm},
+          {"turbulence_drop", &l->turbulence_drop},
+          {"converged", &l->converged}};
+}
+
+// Everything a run needs to continue from the end of its last step, written atomically (a
+// run killed while writing keeps the checkpoint before).
+void WriteFlowRunCheckpoint(const std::string& path, const FlowCase& c, const FlowSetup& s,
+                            FlowRecord& record, StepLog& log, const SnapshotLog& snapshots,
+                            double wall_s) {
+  Hdf5Writer h5(path);
+  // The case file by its absolute path: --resume may run from another working directory.
+  std::error_code ec;
+  const bool is_file = fs::is_regular_file(c.source, ec);
+  h5.WriteString("/meta/case_source", is_file ? fs::absolute(c.source).string() : c.source);
+  h5.WriteString("/meta/case_text", c.text);
+  h5.WriteString("/meta/case_overrides", JoinLines(c.overrides));
+  h5.WriteScalar("/meta/time_s", s.solver->time());
+  WriteFlowCheckpoint(h5, "/flow", s.solver->Save());
+  h5.WriteVector("/record/time", record.time);
+  for (const auto& [name, cols] : RecordColumns(&record))
+    for (size_t k = 0; k < cols->size(); ++k)
+      h5.WriteVector("/record/" + name + "_" + std::to_string(k), (*cols)[k]);
+  for (const auto& [name, col] : StepColumns(&log)) h5.WriteVector("/steps/" + name, *col);
+  h5.WriteVector("/steps/counters",
+                 {static_cast<double>(log.unconverged), static_cast<double>(log.max_inner),
+                  static_cast<double>(log.halved_updates), static_cast<double>(log.total_inner),
+                  static_cast<double>(log.evaluations_before + s.solver->residual_evaluations()),
+                  static_cast<double>(log.factorisations_before + s.solver->factorisations()),
+                  log.wall_before_s + wall_s});
+  std::vector<double> times;
+  for (const auto& f : snapshots.files) times.push_back(f.first);
+  h5.WriteVector("/snapshots/times", times);
+  h5.WriteScalar("/snapshots/next_s", snapshots.next_s);
+  h5.Commit();
+}
+
+// The run as its checkpoint left it: the solver restored (Restore refuses another mesh), the
+// series, the steps' log and the snapshots so far.
+void ReadFlowRunCheckpoint(const std::string& path, FlowSetup& s, FlowRecord* record, StepLog* log,
+                           SnapshotLog* snapshots) {
+  const Hdf5Reader h5(path);
+  s.solver->Restore(ReadFlowCheckpoint(h5, "/flow"));
+  record->time = h5.Vector("/record/time");
+  for (const auto& [name, cols] : RecordColumns(record))
+    for (size_t k = 0; k < cols->size(); ++k) {
+      (*cols)[k] = h5.Vector("/record/" + name + "_" + std::to_string(k));
+      PANTO_CHECK((*cols)[k].size() == record->time.size(), path, ": /record/", name, "_", k,
+                  " holds ", (*cols)[k].size(), " samples, /record/time ", record->time.size());
+    }
+  for (const auto& [name, col] : StepColumns(log)) *col = h5.Vector("/steps/" + name);
+  const std::vector<double> n = h5.Vector("/steps/counters");
+  PANTO_CHECK(n.size() == 7, path, ": /steps/counters holds ", n.size(), " values, not 7");
+  log->unconverged = static_cast<int>(n[0]);
+  log->max_inner = static_cast<int>(n[1]);
+  log->halved_updates = static_cast<int>(n[2]);
+  log->total_inner = static_cast<long>(n[3]);
+  log->evaluations_before = static_cast<long>(n[4]);
+  log->factorisations_before = static_cast<long>(n[5]);
+  log->wall_before_s = n[6];
+  log->resumed_from_s = s.solver->time();
+  for (double t : h5.Vector("/snapshots/times")) {
+    char name[64];
+    std::snprintf(name, sizeof name, "fields_%04zu.vtu", snapshots->files.size());
+    snapshots->files.emplace_back(t, name);
+  }
+  snapshots->next_s = h5.Scalar("/snapshots/next_s");
+}
 
 const char* const kPartNames[3] = {"strip_support", "bracket", "panhead"};
 
@@ -236,24 +333,35 @@ void WriteFlowTables(const std::string& out_dir, const FlowSetup& s, const FlowR
   WriteCsvAtomic((fs::path(out_dir) / "steps.csv").string(), table);
 }
 
-// Steps the flow to its end time, recording every step and writing the VTU snapshots.
-StepLog Integrate(const FlowCase& c, FlowSetup& s, const TunnelFlow* tunnel,
-                  const std::string& out_dir, bool progress, FlowRecord* record) {
+// Steps the flow to its end time, recording every step, writing the VTU snapshots and, every
+// flow.output.checkpoint_every_s, the checkpoint a killed run resumes from. `log`, `record` and
+// `snapshots` hold what a resumed run had done (empty for a fresh one).
+void Integrate(const FlowCase& c, FlowSetup& s, const TunnelFlow* tunnel,
+               const std::string& out_dir, bool progress, FlowRecord* record, StepLog* log_out,
+               SnapshotLog* snapshot_log) {
   const FlowCaseOptions& o = c.options;
   FlowSolver& solver = *s.solver;
-  std::vector<std::pair<double, std::string>> snapshots;
+  const auto wall_start = std::chrono::steady_clock::now();
+  std::vector<std::pair<double, std::string>>& snapshots = snapshot_log->files;
+  double& next_snapshot = snapshot_log->next_s;
   auto snapshot = [&] {
     char name[64];
     std::snprintf(name, sizeof name, "fields_%04zu.vtu", snapshots.size());
     WriteVtu((fs::path(out_dir) / name).string(), solver);
     snapshots.emplace_back(solver.time(), name);
   };
-  Record(s, o, tunnel, record);
-  if (o.run.fields_every_s > 0) snapshot();
+  StepLog& log = *log_out;
+  const bool resumed = log.resumed_from_s >= 0;
+  if (!resumed) {
+    Record(s, o, tunnel, record);
+    if (o.run.fields_every_s > 0) snapshot();
+    next_snapshot = o.run.fields_every_s;
+  }
+  const double every = o.run.checkpoint_every_s;
+  const std::string checkpoint = (fs::path(out_dir) / kFlowCheckpointFile).string();
+  double next_checkpoint = every > 0 ? (std::floor(solver.time() / every + 1e-9) + 1) * every : 0;
   Progress bar("panto flow " + c.name, o.run.end_time_s, progress ? 2.0 : 1e300);
-  StepLog log;
   std::vector<double> dz(kNumPanheadBodies, 0.0);
-  double next_snapshot = o.run.fields_every_s;
   const double end = o.run.end_time_s;
   while (solver.time() < end - 1e-9 * o.run.dt_s) {
     double dt = o.run.dt_s;
@@ -291,6 +399,13 @@ StepLog Integrate(const FlowCase& c, FlowSetup& s, const TunnelFlow* tunnel,
       snapshot();
       next_snapshot += o.run.fields_every_s;
     }
+    if (every > 0 && solver.time() >= next_checkpoint - 1e-9 * dt &&
+        solver.time() < end - 1e-9 * o.run.dt_s) {
+      const double wall =
+          std::chrono::duration<double>(std::chrono::steady_clock::now() - wall_start).count();
+      WriteFlowRunCheckpoint(checkpoint, c, s, *record, log, *snapshot_log, wall);
+      while (next_checkpoint <= solver.time() + 1e-9 * dt) next_checkpoint += every;
+    }
     char detail[128];
     std::snprintf(detail, sizeof detail, "t = %.4g s, inner %d", solver.time(), r.inner_iterations);
     bar.Update(solver.time(), detail);
@@ -299,7 +414,9 @@ StepLog Integrate(const FlowCase& c, FlowSetup& s, const TunnelFlow* tunnel,
   if (o.run.fields_every_s <= 0 || snapshots.back().first < solver.time()) snapshot();
   WritePvd((fs::path(out_dir) / "fields.pvd").string(), snapshots);
   WriteFieldsHdf5((fs::path(out_dir) / "fields.h5").string(), solver);
-  return log;
+  // A finished run needs no checkpoint, and a failed one would fail again where it did.
+  std::error_code ec;
+  fs::remove(checkpoint, ec);
 }
 
 ForceStatistics ForceStatisticsOf(const std::vector<double>& x) {
@@ -445,9 +562,14 @@ FlowRunSummary Summarize(const FlowCase& c, const FlowSetup& s, const FlowRecord
   for (double k : log.krylov) krylov_total += k;
   j.krylov_iterations_mean = log.t.empty() ? 0.0 : krylov_total / steps;
   j.residual_evaluations_per_step =
-      log.t.empty() ? 0.0 : static_cast<double>(solver.residual_evaluations()) / steps;
+      log.t.empty()
+          ? 0.0
+          : static_cast<double>(log.evaluations_before + solver.residual_evaluations()) / steps;
   j.factorisations_per_step =
-      log.t.empty() ? 0.0 : static_cast<double>(solver.factorisations()) / steps;
+      log.t.empty()
+          ? 0.0
+          : static_cast<double>(log.factorisations_before + solver.factorisations()) / steps;
+  j.resumed_from_s = log.resumed_from_s;
   j.steps_not_converged = log.unconverged;
   j.inner_updates_halved = log.halved_updates;
   j.threads = solver.threads();
@@ -465,7 +587,7 @@ FlowRunSummary Summarize(const FlowCase& c, const FlowSetup& s, const FlowRecord
 }  // namespace
 
 FlowRunResult RunFlowCase(const FlowCase& c, const std::string& out_dir, bool progress,
-                          const TunnelFlow* tunnel) {
+                          const TunnelFlow* tunnel, bool resume) {
   const FlowCaseOptions& o = c.options;
   const auto wall_start = std::chrono::steady_clock::now();
   const bool tunnel_fed = o.inflow.source == InflowSource::kTunnel;
@@ -474,24 +596,37 @@ FlowRunResult RunFlowCase(const FlowCase& c, const std::string& out_dir, bool pr
   if (!tunnel_fed) tunnel = nullptr;
   // Everything that can be refused is checked before the run directory is touched.
   FlowSetup s = SetUp(c, tunnel);
-  const StagedRunDirectory dir = StagedRunDirectory::Fresh(out_dir);
-  const std::string& stage = dir.path();
-  WriteMshFile(s.mesh_data, (fs::path(stage) / "mesh.msh").string());
-
   FlowRecord record;
   record.force_cols.resize(s.groups.size() * 6);
   record.probe_cols.resize(s.probes.size() * 3);
   record.panhead_cols.resize(s.panhead ? 6 : 0);
   record.plunge_cols.resize(s.plunge >= 0 ? 2 : 0);
   record.inflow_cols.resize(tunnel ? 3 : 0);
-  const StepLog log = Integrate(c, s, tunnel, stage, progress, &record);
+  StepLog log;
+  SnapshotLog snapshots;
+  // A resumed run continues in the staging folder the killed one left (its snapshots are there).
+  std::optional<StagedRunDirectory> dir;
+  if (resume) {
+    PANTO_CHECK(fs::is_regular_file(fs::path(StagingDirectoryOf(out_dir)) / kFlowCheckpointFile),
+                "--resume ", out_dir, ": no unfinished run there (", StagingDirectoryOf(out_dir),
+                "/", kFlowCheckpointFile, " is missing)");
+    dir = StagedRunDirectory::Resume(out_dir, kFlowCheckpointFile);
+    ReadFlowRunCheckpoint((fs::path(dir->path()) / kFlowCheckpointFile).string(), s, &record, &log,
+                          &snapshots);
+  } else {
+    dir = StagedRunDirectory::Fresh(out_dir);
+  }
+  const std::string& stage = dir->path();
+  WriteMshFile(s.mesh_data, (fs::path(stage) / "mesh.msh").string());
+  Integrate(c, s, tunnel, stage, progress, &record, &log, &snapshots);
   WriteFlowTables(stage, s, record, log);
 
   FlowRunResult result;
   result.summary = Summarize(c, s, record, log, tunnel);
   result.summary.wall_time_s =
+      log.wall_before_s +
       std::chrono::duration<double>(std::chrono::steady_clock::now() - wall_start).count();
-  CloseRunDirectory(dir, c.text, ToJson(result.summary));
+  CloseRunDirectory(*dir, c.text, ToJson(result.summary));
   return result;
 }
 

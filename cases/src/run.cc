@@ -530,8 +530,8 @@ RunResult RunCase(const Case& c, const std::string& out_dir, bool progress, bool
 CheckpointCase ReadCheckpointCase(const std::string& dir) {
   const std::string path = FindCheckpoint(dir, kCheckpointFile);
   PANTO_CHECK(!path.empty(), "--resume ", dir,
-              ": no checkpoint.h5 there (the run wrote none, "
-              "or coupling.checkpoint_every is 0)");
+              ": no checkpoint.h5 there (the run wrote none: coupling.checkpoint_every or "
+              "flow.output.checkpoint_every_s is 0, or it finished)");
   CheckpointCase c;
   c.source = ReadCheckpointMeta(path, "case_source");
   c.text = ReadCheckpointMeta(path, "case_text");

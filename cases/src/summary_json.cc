@@ -387,6 +387,7 @@ nlohmann::json ToJson(const FlowRunSummary& s) {
   j["krylov_iterations_mean"] = s.krylov_iterations_mean;
   j["residual_evaluations_per_step"] = s.residual_evaluations_per_step;
   j["factorisations_per_step"] = s.factorisations_per_step;
+  if (s.resumed_from_s >= 0) j["resumed_from_s"] = s.resumed_from_s;
   j["steps_not_converged"] = s.steps_not_converged;
   j["inner_updates_halved"] = s.inner_updates_halved;  // to keep the state physical
   j["threads"] = s.threads;

@@ -7,6 +7,7 @@
 
 #include "panto/core/error.h"
 #include "panto/core/io.h"
+#include "panto/flow/flow_output.h"
 
 namespace panto::flow {
 
@@ -14,12 +15,6 @@ namespace {
 
 constexpr int kStrip = static_cast<int>(AeroBody::kStripSupport);
 constexpr int kBracket = static_cast<int>(AeroBody::kBracket);
-
-std::vector<double> Flat(const Eigen::Matrix4Xd& m) { return {m.data(), m.data() + m.size()}; }
-std::vector<double> Flat(const Eigen::VectorXd& v) { return {v.data(), v.data() + v.size()}; }
-Eigen::Matrix4Xd Matrix4(const std::vector<double>& v) {
-  return Eigen::Map<const Eigen::Matrix4Xd>(v.data(), 4, static_cast<Eigen::Index>(v.size() / 4));
-}
 
 }  // namespace
 
@@ -350,25 +345,7 @@ void CfdAeroLoads::Save(Hdf5Writer& h5, const std::string& g) const {
   const FlowSolver::Checkpoint& f = accepted_;
   h5.WriteString(g + "/model", name());
   h5.WriteScalar(g + "/cells", mesh_.num_cells());
-  h5.WriteVector(g + "/u", Flat(f.u));
-  h5.WriteVector(g + "/u_n", Flat(f.u_n));
-  h5.WriteVector(g + "/u_nm1", Flat(f.u_nm1));
-  h5.WriteScalar(g + "/time_s", f.time_s);
-  h5.WriteScalar(g + "/dt_previous_s", f.dt_previous);
-  h5.WriteScalar(g + "/steps_taken", f.steps_taken);
-  h5.WriteScalar(g + "/moving", f.moving ? 1 : 0);
-  std::vector<double> nodes;
-  for (const auto& p : f.nodes) nodes.insert(nodes.end(), {p.x(), p.y()});
-  h5.WriteVector(g + "/nodes", nodes);
-  h5.WriteVector(g + "/swept_previous", f.swept_previous);
-  h5.WriteVector(g + "/area_n", f.area_n);
-  h5.WriteVector(g + "/area_nm1", f.area_nm1);
-  h5.WriteVector(g + "/incoming", f.incoming);
-  if (f.nu_tilde.size() > 0) {  // a turbulent flow's nu~
-    h5.WriteVector(g + "/nu_tilde", Flat(f.nu_tilde));
-    h5.WriteVector(g + "/nu_tilde_n", Flat(f.nu_tilde_n));
-    h5.WriteVector(g + "/nu_tilde_nm1", Flat(f.nu_tilde_nm1));
-  }
+  WriteFlowCheckpoint(h5, g, f);
   h5.WriteScalar(g + "/steps", static_cast<double>(steps_));
   h5.WriteScalar(g + "/steps_not_converged", static_cast<double>(not_converged_));
   h5.WriteScalar(g + "/halved_updates", static_cast<double>(halved_updates_));
@@ -388,28 +365,7 @@ void CfdAeroLoads::Restore(const Hdf5Reader& h5, const std::string& g) {
   const double cells = h5.Scalar(g + "/cells");
   PANTO_CHECK(cells == mesh_.num_cells(), h5.path(), ": the checkpoint's flow has ", cells,
               " cells, the case's mesh ", mesh_.num_cells());
-  FlowSolver::Checkpoint f;
-  f.u = Matrix4(h5.Vector(g + "/u"));
-  f.u_n = Matrix4(h5.Vector(g + "/u_n"));
-  f.u_nm1 = Matrix4(h5.Vector(g + "/u_nm1"));
-  f.time_s = h5.Scalar(g + "/time_s");
-  f.dt_previous = h5.Scalar(g + "/dt_previous_s");
-  f.steps_taken = static_cast<int>(h5.Scalar(g + "/steps_taken"));
-  f.moving = h5.Scalar(g + "/moving") != 0.0;
-  const std::vector<double> nodes = h5.Vector(g + "/nodes");
-  for (size_t i = 0; i + 1 < nodes.size(); i += 2) f.nodes.emplace_back(nodes[i], nodes[i + 1]);
-  f.swept_previous = h5.Vector(g + "/swept_previous");
-  f.area_n = h5.Vector(g + "/area_n");
-  f.area_nm1 = h5.Vector(g + "/area_nm1");
-  f.incoming = h5.Vector(g + "/incoming");
-  if (h5.Has(g + "/nu_tilde")) {
-    for (auto [name, v] : {std::pair{"/nu_tilde", &f.nu_tilde},
-                           {"/nu_tilde_n", &f.nu_tilde_n},
-                           {"/nu_tilde_nm1", &f.nu_tilde_nm1}}) {
-      const std::vector<double> x = h5.Vector(g + name);
-      *v = Eigen::Map<const Eigen::VectorXd>(x.data(), static_cast<Eigen::Index>(x.size()));
-    }
-  }
+  const FlowSolver::Checkpoint f = ReadFlowCheckpoint(h5, g);
   solver_->Restore(f);  // throws for a checkpoint of another mesh
   accepted_ = f;
   warm_t0_ = warm_t1_ = std::numeric_limits<double>::quiet_NaN();

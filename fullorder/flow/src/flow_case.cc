@@ -146,6 +146,9 @@ void BindKeys(KeySchema& schema, FlowCaseOptions* o) {
                   "coefficient (skin_friction_at_x<x>)");
   schema.Real("flow.output.fields_every_s", &r->fields_every_s, "s", Range::NonNegative(),
               "interval of VTU field snapshots (0 = the final field only)");
+  schema.Real("flow.output.checkpoint_every_s", &r->checkpoint_every_s, "s", Range::NonNegative(),
+              "flow time between checkpoints (checkpoint.h5 in the run's .partial/) that "
+              "`panto flow --resume DIR` continues a stopped run from (0 = none)");
   schema.Real("flow.output.reference_length_m", &r->reference_length_m, "m", Range::Positive(),
               "length of the force coefficients and Strouhal number");
   schema.Real("flow.output.reference_velocity_mps", &r->reference_velocity_mps, "m/s",

@@ -24,7 +24,15 @@ struct FlowRunResult {
 // flow.inflow.source: tunnel (required then; cases/models.h MakeFlowCaseInflow builds it).
 // Throws panto::Error on bad input (before anything is written); a step that fails (a
 // non-physical state) ends the run with a failed outcome.
+//
+// With flow.output.checkpoint_every_s > 0 the run keeps OUT_DIR/.partial/checkpoint.h5 (the
+// flow, the series and the steps' log so far) until it ends. `resume` continues a run that was
+// stopped from it: same case, same outputs, the series whole. Its steps are those of the
+// uninterrupted run bit for bit, except that a sparse_lu preconditioner is factorised afresh at
+// the resume (factorise_every > 1 reuses it across steps) and a step's first inner iteration
+// after it sees a limiter recomputed rather than kept (freeze_limiter_after with
+// extrapolate_guess): such runs agree to within their inner tolerance, not bit for bit.
 FlowRunResult RunFlowCase(const flow::FlowCase& c, const std::string& out_dir, bool progress,
-                          const TunnelFlow* tunnel = nullptr);
+                          const TunnelFlow* tunnel = nullptr, bool resume = false);
 
 }  // namespace panto

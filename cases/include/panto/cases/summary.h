@@ -221,7 +221,8 @@ struct FlowRunSummary {
   // The unsteady residual at the start of the first and of the last step: for a run marched
   // to a steady state, how far it has converged.
   double residual_norm_first = 0, residual_norm_last = 0;
-  double wall_time_s = 0;
+  double wall_time_s = 0;      // a resumed run's includes the part before it was stopped
+  double resumed_from_s = -1;  // the flow time a resumed run continued from; < 0: not resumed
 };
 
 // What a forced run reports (summary.json): the motion, the model's counters and each body's

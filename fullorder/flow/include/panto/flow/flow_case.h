@@ -70,7 +70,9 @@ struct FlowRunOptions {
   std::vector<double> probes_m;           // x0, y0, x1, y1, ...
   // Where along x the skin friction of the force groups is reported (a flat wall's stations).
   std::vector<double> skin_friction_x_m;
-  double fields_every_s = 0;          // interval of VTU snapshots; 0 = the final field only
+  double fields_every_s = 0;  // interval of VTU snapshots; 0 = the final field only
+  // Flow time between the checkpoints `panto flow --resume` continues a stopped run from; 0: none.
+  double checkpoint_every_s = 0;
   double reference_length_m = 1.0;    // coefficients and Strouhal number, > 0
   double reference_velocity_mps = 0;  // 0 = the free-stream speed
 };

@@ -1,0 +1,66 @@
+#!/usr/bin/env bash
+# `panto flow` killed (SIGKILL) part-way and resumed with --resume gives the run directory of an
+# uninterrupted run: forces.csv, steps.csv, the field snapshots and fields.pvd to the byte. A
+# finished run leaves no checkpoint; --resume without one, or with a case, is refused.
+# Usage: test_flow_resume.sh PANTO
+set -u
+panto=$1
+work=$(mktemp -d)
+trap 'rm -rf "$work"' EXIT
+export PANTO_REEXEC=0
+fail() { echo "FAIL: $*"; exit 1; }
+
+# A channel whose flow develops from a uniform start: 150 steps, checkpoints every 10.
+cat >"$work/channel.yaml" <<'YAML'
+flow:
+  mesh: {source: rectangle, rectangle: {length_m: 1.0, height_m: 0.2, cells_x: 100, cells_y: 20}}
+  boundary: {inflow: [left], outflow: [right], wall: [bottom, top]}
+  freestream: {velocity_mps: 30.0}
+  time: {dt_s: 1.0e-4, end_time_s: 0.015, max_inner: 20, threads: 1}
+  output: {checkpoint_every_s: 1.0e-3, fields_every_s: 5.0e-3}
+YAML
+
+"$panto" flow "$work/channel.yaml" --out "$work/whole" -q >"$work/whole.log" 2>&1 ||
+  { cat "$work/whole.log"; fail "the uninterrupted run failed"; }
+[ -e "$work/whole/checkpoint.h5" ] || [ -e "$work/whole/.partial" ] &&
+  fail "a finished run left its checkpoint or staging folder"
+
+# Killed once its first checkpoint is on disk, then resumed.
+"$panto" flow "$work/channel.yaml" --out "$work/cut" -q >/dev/null 2>&1 &
+pid=$!
+for _ in $(seq 1 1200); do
+  [ -f "$work/cut/.partial/checkpoint.h5" ] && break
+  sleep 0.02
+done
+kill -9 "$pid" 2>/dev/null
+wait "$pid" 2>/dev/null
+[ -f "$work/cut/.partial/checkpoint.h5" ] || fail "the killed run left no checkpoint"
+[ -f "$work/cut/summary.json" ] && fail "the killed run finished before it was killed"
+
+"$panto" flow --resume "$work/cut" -q >"$work/resume.log" 2>&1 ||
+  { cat "$work/resume.log"; fail "the resumed run failed"; }
+from=$(python3 -c "import json; print(json.load(open('$work/cut/summary.json'))['resumed_from_s'])") ||
+  fail "summary.json of the resumed run has no resumed_from_s"
+for f in forces.csv steps.csv fields.pvd fields_0000.vtu fields_0001.vtu fields_0002.vtu \
+  fields_0003.vtu; do
+  cmp -s "$work/whole/$f" "$work/cut/$f" || fail "$f of the resumed run differs from the uninterrupted run's"
+done
+[ -e "$work/cut/.partial" ] && fail "the resumed run left its staging folder"
+echo "ok: killed at t = $from s and resumed, forces.csv, steps.csv and the snapshots match to the byte"
+
+# Refused: nothing to resume, a case beside --resume, neither.
+expect_refused() {
+  local what=$1 message=$2
+  shift 2
+  out=$("$panto" "$@" 2>&1)
+  rc=$?
+  [ "$rc" -eq 2 ] || fail "$what: exit $rc, not 2"
+  echo "$out" | grep -qF -- "$message" || fail "$what: no '$message' in: $out"
+  echo "ok: $what: $(echo "$out" | head -1)"
+}
+expect_refused "resume a finished run" "no checkpoint.h5 there" flow --resume "$work/whole"
+expect_refused "resume with a case" "give none" flow "$work/channel.yaml" --resume "$work/whole"
+expect_refused "neither case nor resume" "give a case file, or --resume DIR" flow
+expect_refused "negative interval" "flow.output.checkpoint_every_s" flow "$work/channel.yaml" \
+  --set flow.output.checkpoint_every_s=-1
+exit 0
