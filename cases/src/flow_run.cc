@@ -264,7 +264,11 @@ void ReadFlowRunCheckpoint(const std::string& path, FlowSetup& s, FlowRecord* re
       PANTO_CHECK((*cols)[k].size() == record->time.size(), path, ": /record/", name, "_", k,
                   " holds ", (*cols)[k].size(), " samples, /record/time ", record->time.size());
     }
-  for (const auto& [name, col] : StepColumns(log)) *col = h5.Vector("/steps/" + name);
+  for (const auto& [name, col] : StepColumns(log)) {
+    *col = h5.Vector("/steps/" + name);
+    PANTO_CHECK(col->size() + 1 == record->time.size(), path, ": /steps/", name, " holds ",
+                col->size(), " steps, /record/time ", record->time.size(), " samples");
+  }
   const std::vector<double> n = h5.Vector("/steps/counters");
   PANTO_CHECK(n.size() == 7, path, ": /steps/counters holds ", n.size(), " values, not 7");
   log->unconverged = static_cast<int>(n[0]);
