@@ -14,9 +14,9 @@
 # that mesh with flow.time.dt_s halved). Runs already finished in OUT_DIR are kept, so the
 # ladder can be run a level at a time, and a run that was stopped (killed, or the machine went
 # down) continues from its last checkpoint (every 2 ms of flow, `panto flow --resume`) when the
-# script is run again. One thread each (PANTO_ARGS may set
-# flow.time.threads): about 23 min (coarse, 7 226 cells), 54 min (medium) and 2.1 h (the case's) on this machine,
-# the case's mesh and the halved steps longer (docs/verification.md, "The square cylinder").
+# script is run again. One thread each (PANTO_ARGS may set flow.time.threads): about 23 min
+# (coarse, 7 226 cells), 54 min (medium) and 2.1 h (the case's) on this machine, a halved step
+# 1.3-2 times its mesh's (docs/verification.md, "The square cylinder").
 #
 # Usage: [LEVELS="coarse medium"] bash scripts/square_cylinder_ladder.sh [OUT_DIR [PANTO_ARGS...]]
 set -euo pipefail
