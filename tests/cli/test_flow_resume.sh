@@ -1,7 +1,8 @@
 #!/usr/bin/env bash
 # `panto flow` killed (SIGKILL) part-way and resumed with --resume gives the run directory of an
 # uninterrupted run: forces.csv, steps.csv, the field snapshots and fields.pvd to the byte. A
-# finished run leaves no checkpoint; --resume without one, or with a case, is refused.
+# finished run leaves no checkpoint; --resume without one, with a case, or after the case file
+# was edited is refused.
 # Usage: test_flow_resume.sh PANTO
 set -u
 panto=$1
@@ -48,7 +49,19 @@ done
 [ -e "$work/cut/.partial" ] && fail "the resumed run left its staging folder"
 echo "ok: killed at t = $from s and resumed, forces.csv, steps.csv and the snapshots match to the byte"
 
-# Refused: nothing to resume, a case beside --resume, neither.
+# Killed again, then the case file edited: the checkpoint is not resumed against another case.
+"$panto" flow "$work/channel.yaml" --out "$work/cut2" -q >/dev/null 2>&1 &
+pid=$!
+for _ in $(seq 1 1200); do
+  [ -f "$work/cut2/.partial/checkpoint.h5" ] && break
+  sleep 0.02
+done
+kill -9 "$pid" 2>/dev/null
+wait "$pid" 2>/dev/null
+cp "$work/channel.yaml" "$work/channel.orig"
+sed -i 's/velocity_mps: 30.0/velocity_mps: 31.0/' "$work/channel.yaml"
+
+# Refused: an edited case, nothing to resume, a case beside --resume, neither.
 expect_refused() {
   local what=$1 message=$2
   shift 2
@@ -58,6 +71,9 @@ expect_refused() {
   echo "$out" | grep -qF -- "$message" || fail "$what: no '$message' in: $out"
   echo "ok: $what: $(echo "$out" | head -1)"
 }
+expect_refused "resume against an edited case" "has changed since the checkpoint was written" \
+  flow --resume "$work/cut2"
+cp "$work/channel.orig" "$work/channel.yaml"
 expect_refused "resume a finished run" "no checkpoint.h5 there" flow --resume "$work/whole"
 expect_refused "resume with a case" "give none" flow "$work/channel.yaml" --resume "$work/whole"
 expect_refused "neither case nor resume" "give a case file, or --resume DIR" flow
