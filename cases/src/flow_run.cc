@@ -611,9 +611,6 @@ FlowRunResult RunFlowCase(const FlowCase& c, const std::string& out_dir, bool pr
   // A resumed run continues in the staging folder the killed one left (its snapshots are there).
   std::optional<StagedRunDirectory> dir;
   if (resume) {
-    PANTO_CHECK(fs::is_regular_file(fs::path(StagingDirectoryOf(out_dir)) / kFlowCheckpointFile),
-                "--resume ", out_dir, ": no unfinished run there (", StagingDirectoryOf(out_dir),
-                "/", kFlowCheckpointFile, " is missing)");
     dir = StagedRunDirectory::Resume(out_dir, kFlowCheckpointFile);
     ReadFlowRunCheckpoint((fs::path(dir->path()) / kFlowCheckpointFile).string(), s, &record, &log,
                           &snapshots);

@@ -26,15 +26,20 @@ YAML
 [ -e "$work/whole/checkpoint.h5" ] || [ -e "$work/whole/.partial" ] &&
   fail "a finished run left its checkpoint or staging folder"
 
-# Killed once its first checkpoint is on disk, then resumed.
-"$panto" flow "$work/channel.yaml" --out "$work/cut" -q >/dev/null 2>&1 &
-pid=$!
-for _ in $(seq 1 1200); do
-  [ -f "$work/cut/.partial/checkpoint.h5" ] && break
-  sleep 0.02
-done
-kill -9 "$pid" 2>/dev/null
-wait "$pid" 2>/dev/null
+# A run of the channel into DIR, killed (SIGKILL) once its first checkpoint is on disk.
+run_and_kill() {
+  "$panto" flow "$work/channel.yaml" --out "$1" -q >/dev/null 2>&1 &
+  local pid=$!
+  for _ in $(seq 1 1200); do
+    [ -f "$1/.partial/checkpoint.h5" ] && break
+    sleep 0.02
+  done
+  kill -9 "$pid" 2>/dev/null
+  wait "$pid" 2>/dev/null
+}
+
+# Killed, then resumed.
+run_and_kill "$work/cut"
 [ -f "$work/cut/.partial/checkpoint.h5" ] || fail "the killed run left no checkpoint"
 [ -f "$work/cut/summary.json" ] && fail "the killed run finished before it was killed"
 
@@ -50,14 +55,7 @@ done
 echo "ok: killed at t = $from s and resumed, forces.csv, steps.csv and the snapshots match to the byte"
 
 # Killed again, then the case file edited: the checkpoint is not resumed against another case.
-"$panto" flow "$work/channel.yaml" --out "$work/cut2" -q >/dev/null 2>&1 &
-pid=$!
-for _ in $(seq 1 1200); do
-  [ -f "$work/cut2/.partial/checkpoint.h5" ] && break
-  sleep 0.02
-done
-kill -9 "$pid" 2>/dev/null
-wait "$pid" 2>/dev/null
+run_and_kill "$work/cut2"
 cp "$work/channel.yaml" "$work/channel.orig"
 sed -i 's/velocity_mps: 30.0/velocity_mps: 31.0/' "$work/channel.yaml"
 
