@@ -11,6 +11,12 @@
 // are the variants' own errors, not which state of the bracket's flow a long run drifts into.
 //
 //   build/bench/bench_inner_accuracy [CASE] [--develop-s 0.03] [--steps 40] [--set KEY=VALUE]...
+//       [--reference SPEC] [--variant SPEC]...
+//
+// SPEC is "MAX_INNER,KRYLOV,TOLERANCE[,SUBSTEPS[,extrapolated]]": the inner iterations' cap, the
+// GMRES vectors per Newton step, the stop, and the steps per dt (1, 2 or 4). Without --variant
+// the study runs the built-in list (the laminar default's settings of the docs' table); a case
+// whose inner iterations stall (the wall-resolved panhead) needs its own.
 //
 // Prints per variant: residual evaluations and wall seconds per dt, the steps whose inner
 // iterations stopped at their cap, and the RMS difference from the reference of the strips'
@@ -96,6 +102,44 @@ Trace Run(const Study& s, const FlowSolver::Checkpoint& start, const Variant& v,
   return t;
 }
 
+std::string Label(const Variant& v) {
+  char buf[128];
+  std::snprintf(buf, sizeof buf, "%s, %d x %d, stop at %g%s",
+                v.substeps == 1 ? "dt" : ("dt/" + std::to_string(v.substeps)).c_str(), v.max_inner,
+                v.krylov_dimension, v.inner_tolerance, v.extrapolate ? ", extrapolated" : "");
+  return buf;
+}
+
+// "MAX_INNER,KRYLOV,TOLERANCE[,SUBSTEPS[,extrapolated]]", checked field by field.
+Variant ParseVariant(const std::string& spec) {
+  std::vector<std::string> f;
+  size_t begin = 0;
+  for (size_t end; (end = spec.find(',', begin)) != std::string::npos; begin = end + 1)
+    f.push_back(spec.substr(begin, end - begin));
+  f.push_back(spec.substr(begin));
+  const std::string what = "variant '" + spec + "'";
+  PANTO_CHECK(f.size() >= 3 && f.size() <= 5,
+              what + ": expected MAX_INNER,KRYLOV,TOLERANCE[,SUBSTEPS[,extrapolated]]");
+  Variant v;
+  try {
+    v.max_inner = std::stoi(f[0]);
+    v.krylov_dimension = std::stoi(f[1]);
+    v.inner_tolerance = std::stod(f[2]);
+    if (f.size() >= 4) v.substeps = std::stoi(f[3]);
+  } catch (const std::exception&) {
+    throw panto::Error(what + ": MAX_INNER, KRYLOV and SUBSTEPS are integers, TOLERANCE a number");
+  }
+  PANTO_CHECK(v.max_inner >= 1 && v.krylov_dimension >= 1, what + ": MAX_INNER and KRYLOV >= 1");
+  PANTO_CHECK(v.inner_tolerance > 0 && v.inner_tolerance < 1, what + ": TOLERANCE in (0, 1)");
+  PANTO_CHECK(v.substeps == 1 || v.substeps == 2 || v.substeps == 4, what + ": SUBSTEPS 1, 2 or 4");
+  if (f.size() == 5) {
+    PANTO_CHECK(f[4] == "extrapolated", what + ": the fifth field is 'extrapolated' or absent");
+    v.extrapolate = true;
+  }
+  v.label = Label(v);
+  return v;
+}
+
 double RmsDifference(const std::vector<double>& a, const std::vector<double>& b) {
   double sum = 0;
   for (size_t k = 0; k < a.size(); ++k) sum += (a[k] - b[k]) * (a[k] - b[k]);
@@ -116,13 +160,19 @@ int main(int argc, char** argv) {
   std::string case_path = PANTO_SOURCE_DIR "/data/cases/flow_panhead_open_360.yaml";
   double develop_s = 0.03;
   int steps = 40;
-  std::vector<std::string> overrides;
+  std::vector<std::string> overrides, variant_specs;
+  std::string reference_spec = "10,20,1e-4,4";
   app.add_option("case", case_path, "flow case with a panhead mesh")->check(CLI::ExistingFile);
   app.add_option("--develop-s", develop_s, "flow time developed before the variants start")
       ->check(CLI::PositiveNumber);
   app.add_option("--steps", steps, "physical steps each variant runs")
       ->check(CLI::Range(2, 100000));
   app.add_option("-s,--set", overrides, "override a key of the case: --set flow.time.threads=1");
+  app.add_option("--reference", reference_spec,
+                 "the converged reference: MAX_INNER,KRYLOV,TOLERANCE[,SUBSTEPS[,extrapolated]]")
+      ->capture_default_str();
+  app.add_option("--variant", variant_specs,
+                 "a setting compared with the reference (repeatable; default: the built-in list)");
   CLI11_PARSE(app, argc, argv);
   try {
     Study s{panto::flow::LoadFlowCase(case_path, overrides), {}, 0};
@@ -130,6 +180,27 @@ int main(int argc, char** argv) {
     PANTO_CHECK(panto::flow::HasPanheadGroups(s.mesh),
                 case_path + ": the study needs a panhead mesh (strip_front, strip_rear, bracket)");
     s.dt = s.c.options.run.dt_s;
+
+    // The default reference is converged in both: a quarter of the step, inner iterations to
+    // 1e-4.
+    Variant reference = ParseVariant(reference_spec);
+    reference.label = "reference: " + reference.label;
+    std::vector<Variant> variants = {
+        {"dt, 10 x 20, stop at 1e-4", 10, 20, 1e-4},
+        {"dt/2, 10 x 20, stop at 1e-4", 10, 20, 1e-4, false, 2},
+        {"dt, 3 x 8, stop at 0.03 (the earlier default)", 3, 8, 0.03},
+        {"dt, 2 x 8, stop at 0.03", 2, 8, 0.03},
+        {"dt, 3 x 8, stop at 0.03, extrapolated", 3, 8, 0.03, true},
+        {"dt/2, 1 x 8, extrapolated", 1, 8, 0.1, true, 2},
+        {"dt/2, 2 x 8, stop at 0.1, extrapolated", 2, 8, 0.1, true, 2},
+        {"dt/2, 2 x 8, stop at 0.05, extrapolated", 2, 8, 0.05, true, 2},
+        {"dt/2, 2 x 8, stop at 0.03, extrapolated", 2, 8, 0.03, true, 2},
+        {"dt/4, 1 x 8, extrapolated", 1, 8, 0.1, true, 4},
+    };
+    if (!variant_specs.empty()) {
+      variants.clear();
+      for (const std::string& spec : variant_specs) variants.push_back(ParseVariant(spec));
+    }
 
     FlowSolver developing = MakeSolver(s, nullptr);
     const panto::flow::FreestreamOptions& f = s.c.options.freestream;
@@ -146,20 +217,6 @@ int main(int argc, char** argv) {
                 s.c.source.c_str(), s.mesh.num_cells(), s.dt, develop_steps, developing.time(),
                 steps);
 
-    // The reference is converged in both: a quarter of the step, inner iterations to 1e-4.
-    const Variant reference{"reference: dt/4, 10 x 20, stop at 1e-4", 10, 20, 1e-4, false, 4};
-    const std::vector<Variant> variants = {
-        {"dt, 10 x 20, stop at 1e-4", 10, 20, 1e-4},
-        {"dt/2, 10 x 20, stop at 1e-4", 10, 20, 1e-4, false, 2},
-        {"dt, 3 x 8, stop at 0.03 (the earlier default)", 3, 8, 0.03},
-        {"dt, 2 x 8, stop at 0.03", 2, 8, 0.03},
-        {"dt, 3 x 8, stop at 0.03, extrapolated", 3, 8, 0.03, true},
-        {"dt/2, 1 x 8, extrapolated", 1, 8, 0.1, true, 2},
-        {"dt/2, 2 x 8, stop at 0.1, extrapolated", 2, 8, 0.1, true, 2},
-        {"dt/2, 2 x 8, stop at 0.05, extrapolated", 2, 8, 0.05, true, 2},
-        {"dt/2, 2 x 8, stop at 0.03, extrapolated", 2, 8, 0.03, true, 2},
-        {"dt/4, 1 x 8, extrapolated", 1, 8, 0.1, true, 4},
-    };
     const Trace r = Run(s, start, reference, steps);
     std::printf("%-44s %6s %8s %8s %9s %9s %9s\n", "step, inner iterations", "evals", "s/dt",
                 "capped", "strips N", "bracket N", "drag N");

@@ -112,6 +112,9 @@ set_tests_properties(cli.sweep_resume PROPERTIES LABELS cli ENVIRONMENT "${panto
 add_test(NAME cli.flow_resume
          COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli/test_flow_resume.sh $<TARGET_FILE:panto>)
 set_tests_properties(cli.flow_resume PROPERTIES LABELS cli ENVIRONMENT "${panto_test_environment}")
+add_test(NAME cli.panhead_states
+         COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli/test_panhead_states.sh ${PROJECT_SOURCE_DIR})
+set_tests_properties(cli.panhead_states PROPERTIES LABELS cli)
 # The 2-rank MPI sweep (CI installs OpenMPI; the test needs panto built with MPI and mpirun).
 if(PANTO_HAVE_MPI AND MPIEXEC_EXECUTABLE)
   add_test(NAME cli.sweep_mpi
