@@ -221,9 +221,9 @@ void PrintFlow(const panto::FlowRunSummary& s) {
   for (const auto& g : s.groups)
     std::printf(
         "  %-10s cd mean %8.4f max %8.4f | cl mean %8.4f max %8.4f min %8.4f | "
-        "lift frequency %.4g Hz, Strouhal %.4f\n",
+        "lift frequency %.4g Hz, Strouhal %.4f +- %.4f\n",
         g.group.c_str(), g.cd.stats.mean, g.cd.stats.max, g.cl.stats.mean, g.cl.stats.max,
-        g.cl.stats.min, g.lift_frequency_hz, g.strouhal);
+        g.cl.stats.min, g.lift_frequency_hz, g.strouhal, g.strouhal_std_error);
   for (const auto& p : s.parts)
     std::printf(
         "  %-13s lift mean %8.2f std %7.2f max %8.2f min %8.2f N, dominant %.4g Hz | drag mean "

@@ -199,12 +199,14 @@ def main():
           f"centre separation {ratio:.2f} (two states above {a.separation}): "
           f"{'two states' if two else 'one state'}")
     print("| state | share of time | episodes | bracket lift std (N) | rear strip peak (Hz) | "
-          "strip+support lift | bracket lift | panhead lift | panhead drag |")
-    print("|---|---|---|---|---|---|---|---|---|")
+          "strip+support lift | bracket lift | panhead lift | strip+support drag | bracket drag | "
+          "panhead drag |")
+    print("|---|---|---|---|---|---|---|---|---|---|---|")
     for name, s in list(result["states"].items()) + [("overall", result["overall"])]:
         n_ep = sum(1 for e in episodes if e["state"] == name) if name != "overall" else len(episodes)
         cells = [f"{s[f'{b}_n']['mean']:.1f} ± {s[f'{b}_n']['std_error']:.1f}"
-                 for b in ("strip_support_lift", "bracket_lift", "panhead_lift", "panhead_drag")]
+                 for b in ("strip_support_lift", "bracket_lift", "panhead_lift",
+                           "strip_support_drag", "bracket_drag", "panhead_drag")]
         print(f"| {name} | {s['time_share'] * 100:.0f} % | {n_ep} | {s['bracket_lift_std_n']:.1f} | "
               f"{s['rear_strip_hz']:.0f} | " + " | ".join(cells) + " |")
     print("episodes (state, start, duration; * cut by the record's ends): " +

@@ -69,8 +69,10 @@ for name, r in runs.items():
     st, cd, err = r["strouhal"], g["cd"]["mean"], g["cd"]["mean_std_error"]
     in_range = 0.125 <= st <= 0.145 and 1.9 <= cd <= 2.3
     ok &= in_range
+    st_err = r.get("strouhal_std_error", float("nan"))  # absent in runs before it was added
     print(f"{name:12s} {r['mesh']['cells']:6d} cells, {r['steps']} steps "
-          f"({r['steps_not_converged']} at max_inner), {r['wall_time_s']:.0f} s: St {st:.4f}, "
+          f"({r['steps_not_converged']} at max_inner), {r['wall_time_s']:.0f} s: "
+          f"St {st:.4f} +- {st_err:.4f}, "
           f"cd {cd:.4f} +- {err:.4f}, cl rms {r['cl_rms']:.3f}; in 0.125-0.145 and 1.9-2.3: "
           f"{'pass' if in_range else 'FAIL'}")
 def compare(label, a, b):

@@ -440,9 +440,11 @@ void SummarizeSignals(const FlowCaseOptions& o, const FlowSetup& s, const FlowRe
   const std::vector<double> window_t = window(time);
   for (size_t g = 0; g < s.groups.size(); ++g) {
     const std::vector<double> cl = window(rec.force_cols[6 * g + 5]);
-    const double f = CrossingFrequency(window_t, cl);
+    const CrossingFrequencyEstimate f = EstimateCrossingFrequency(window_t, cl);
+    const double to_strouhal = ref.length_m / ref.velocity_mps;
     j->groups.push_back({s.groups[g], ForceStatisticsOf(window(rec.force_cols[6 * g + 4])),
-                         ForceStatisticsOf(cl), f, f * ref.length_m / ref.velocity_mps});
+                         ForceStatisticsOf(cl), f.frequency_hz, f.frequency_hz * to_strouhal,
+                         f.std_error_hz, f.std_error_hz * to_strouhal});
   }
   if (!s.panhead) return;
   j->panhead = true;

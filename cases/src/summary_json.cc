@@ -396,11 +396,14 @@ nlohmann::json ToJson(const FlowRunSummary& s) {
     j["forces"][g.group] = {{"cd", ForceStatisticsJson(g.cd)},
                             {"cl", ForceStatisticsJson(g.cl)},
                             {"lift_frequency_hz", g.lift_frequency_hz},
-                            {"strouhal", g.strouhal}};
+                            {"lift_frequency_std_error_hz", g.lift_frequency_std_error_hz},
+                            {"strouhal", g.strouhal},
+                            {"strouhal_std_error", g.strouhal_std_error}};
   // The bluff-body benchmarks' three numbers, of the first force group, at the top level.
   if (!s.groups.empty()) {
     const FlowGroupSummary& g = s.groups.front();
     j["strouhal"] = g.strouhal;
+    j["strouhal_std_error"] = g.strouhal_std_error;
     j["cd_mean"] = g.cd.stats.mean;
     j["cl_rms"] = g.cl.stats.std;  // about the lift's mean
   }

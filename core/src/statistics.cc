@@ -16,8 +16,9 @@ double Rms(std::span<const double> values) {
   return std::sqrt(s / static_cast<double>(values.size()));
 }
 
-double CrossingFrequency(std::span<const double> t, std::span<const double> x) {
-  if (x.size() < 3) return 0;
+CrossingFrequencyEstimate EstimateCrossingFrequency(std::span<const double> t,
+                                                    std::span<const double> x) {
+  if (x.size() < 3) return {};
   double mean = 0;
   for (double v : x) mean += v;
   mean /= static_cast<double>(x.size());
@@ -25,8 +26,21 @@ double CrossingFrequency(std::span<const double> t, std::span<const double> x) {
   for (size_t k = 1; k < x.size(); ++k)
     if (x[k - 1] < mean && x[k] >= mean)
       crossings.push_back(t[k - 1] + (mean - x[k - 1]) / (x[k] - x[k - 1]) * (t[k] - t[k - 1]));
-  if (crossings.size() < 3) return 0;
-  return static_cast<double>(crossings.size() - 1) / (crossings.back() - crossings.front());
+  if (crossings.size() < 3) return {};
+  const size_t n = crossings.size() - 1;
+  const double period = (crossings.back() - crossings.front()) / static_cast<double>(n);
+  double sq = 0;
+  for (size_t k = 0; k < n; ++k) {
+    const double d = crossings[k + 1] - crossings[k] - period;
+    sq += d * d;
+  }
+  const double nd = static_cast<double>(n);
+  const double period_error = std::sqrt(sq / (nd - 1)) / std::sqrt(nd);
+  return {1.0 / period, period_error / (period * period), static_cast<int>(n)};
+}
+
+double CrossingFrequency(std::span<const double> t, std::span<const double> x) {
+  return EstimateCrossingFrequency(t, x).frequency_hz;
 }
 
 Statistics ComputeStatistics(std::span<const double> values) {

@@ -52,6 +52,37 @@ TEST(Statistics, BatchMeansSeeTheCorrelationThatAPlainStandardErrorMisses) {
   EXPECT_NEAR(BatchMeansStandardError(x), std::sqrt(55.0 / 6.0) / 10.0 / std::sqrt(10.0), 1e-9);
 }
 
+// A sine whose periods alternate 0.09 and 0.11 s (20 of them, a quarter period before the
+// first upward crossing and after the last): 10 Hz, and the periods' sample std 0.01 sqrt(20/19)
+// over sqrt(20) gives the frequency's error 1 / sqrt(19) Hz. A steady sine has none.
+TEST(Statistics, CrossingFrequencyAndItsStandardError) {
+  const int n = 20;
+  std::vector<double> t, x, steady;
+  double phase_start = 0;  // the time of phase 0 of the current cycle
+  for (int k = 0; k <= n; ++k) {
+    const double period = k % 2 ? 0.11 : 0.09;  // cycle k's length (the last is a quarter)
+    const double span = k == n ? 0.25 * 0.09 : period;
+    const double from = k == 0 ? -0.25 * 0.09 : 0.0;
+    for (double s = from; s < span; s += 1e-5) {
+      const double time = phase_start + s;
+      t.push_back(time);
+      x.push_back(std::sin(2 * std::numbers::pi * s / period));
+      steady.push_back(std::sin(2 * std::numbers::pi * 10.0 * time));
+    }
+    phase_start += period;
+  }
+  const CrossingFrequencyEstimate e = EstimateCrossingFrequency(t, x);
+  EXPECT_EQ(e.periods, n);
+  EXPECT_NEAR(e.frequency_hz, 10.0, 1e-3);
+  EXPECT_NEAR(e.std_error_hz, 1.0 / std::sqrt(19.0), 0.01 / std::sqrt(19.0));
+  EXPECT_DOUBLE_EQ(CrossingFrequency(t, x), e.frequency_hz);
+  const CrossingFrequencyEstimate s = EstimateCrossingFrequency(t, steady);
+  EXPECT_NEAR(s.frequency_hz, 10.0, 1e-6);
+  EXPECT_LT(s.std_error_hz, 1e-6);
+  const std::vector<double> two = {0, 1};
+  EXPECT_EQ(EstimateCrossingFrequency(two, two).periods, 0);
+}
+
 TEST(ContactForceStatistics, StatisticalExtremesAndLoss) {
   const std::vector<double> f = {100, 120, 0, 80, -5, 100, 140, 60, 100, 100};
   const auto c = ComputeContactForceStatistics(f);

@@ -170,6 +170,9 @@ struct FlowGroupSummary {
   std::string group;
   ForceStatistics cd, cl;
   double lift_frequency_hz = 0, strouhal = 0;
+  // Standard errors of both, the periods between the lift's mean crossings taken as independent
+  // (EstimateCrossingFrequency).
+  double lift_frequency_std_error_hz = 0, strouhal_std_error = 0;
 };
 // The first cells on a wall: y+ of their centres, y u_tau / nu with u_tau = sqrt(tau_w / rho).
 struct WallLayerSummary {

@@ -24,6 +24,19 @@ double Rms(std::span<const double> values);
 // crossings less one over the time between the first and the last; 0 if fewer than three.
 double CrossingFrequency(std::span<const double> t, std::span<const double> x);
 
+// The same frequency with its standard error: the N periods between successive crossings taken
+// as independent, the mean period's error is their sample std over sqrt(N), and the
+// frequency's is that relative error times the frequency. For vortex shedding, whose phase
+// wanders from period to period, this is the honest reading; for a signal whose crossings
+// jitter about a fixed clock it overstates the error. All zero with fewer than three crossings.
+struct CrossingFrequencyEstimate {
+  double frequency_hz = 0;
+  double std_error_hz = 0;
+  int periods = 0;
+};
+CrossingFrequencyEstimate EstimateCrossingFrequency(std::span<const double> t,
+                                                    std::span<const double> x);
+
 // Standard error of the mean of a correlated record by batch means: the record is cut into
 // `batches` consecutive equal batches (the last samples that do not fill one are left out),
 // and the error is the sample std of the batch means over sqrt(batches). Honest for a
