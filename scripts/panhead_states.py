@@ -17,7 +17,13 @@ state; the first and the last are cut by the record's ends, so their lengths are
 and are marked), and each body's mean lift and drag with the standard error of the mean from
 the windows' means (batch means, one batch a window).
 
-Usage: panhead_states.py RUN_DIR [--window S] [--separation R] [--json OUT.json]
+`--mask-jumps F` (a diagnostic, off by default) replaces the loads of every step whose unsteady
+residual ended more than F times above where it started (steps.csv's residual_drop), and of the
+ten steps after it, by a straight line between the loads either side: it shows how much such
+steps, where an inner iteration went wrong, weigh in the statistics. It does not make them the
+run's statistics.
+
+Usage: panhead_states.py RUN_DIR [--window S] [--separation R] [--mask-jumps F] [--json OUT.json]
 Exit 2 with one line on stderr for a run directory that is not a finished panhead flow run.
 """
 import argparse
@@ -106,6 +112,9 @@ def main():
     ap.add_argument("--window", type=float, default=0.025, help="window length (s)")
     ap.add_argument("--separation", type=float, default=3.0,
                     help="centre distance over within-state rms distance that makes two states")
+    ap.add_argument("--mask-jumps", type=float, default=0.0,
+                    help="replace the loads after steps whose residual grew more than this "
+                         "factor (0: off)")
     ap.add_argument("--json", help="write the result as JSON here as well")
     a = ap.parse_args()
     if not a.window > 0:
@@ -128,6 +137,35 @@ def main():
     missing = [c for c in needed if rows and c not in rows[0]]
     if not rows or missing:
         fail(f"{forces_path}: not a panhead run's forces (missing columns: {', '.join(missing)})")
+    masked = 0
+    if a.mask_jumps > 0:
+        steps_path = os.path.join(a.run_dir, "steps.csv")
+        if not os.path.isfile(steps_path):
+            fail(f"{steps_path}: missing (--mask-jumps reads the steps' residual drops)")
+        with open(steps_path) as f:
+            jumps = [float(r["time_s"]) for r in csv.DictReader(f)
+                     if float(r["residual_drop"]) > a.mask_jumps]
+        times = [float(r["time_s"]) for r in rows]
+        step = times[1] - times[0]
+        bad = [any(j - 0.5 * step <= x <= j + 10.5 * step for j in jumps) for x in times]
+        masked = sum(bad)
+        for c in needed[1:]:
+            xs = [float(r[c]) for r in rows]
+            k = 0
+            while k < len(xs):
+                if not bad[k]:
+                    k += 1
+                    continue
+                e = k
+                while e < len(xs) and bad[e]:
+                    e += 1
+                left = xs[k - 1] if k > 0 else (xs[e] if e < len(xs) else 0.0)
+                right = xs[e] if e < len(xs) else left
+                for i in range(k, e):
+                    xs[i] = left + (right - left) * (i - k + 1) / (e - k + 1)
+                k = e
+            for r, x in zip(rows, xs):
+                r[c] = x
     rows = [r for r in rows if float(r["time_s"]) >= start]
     t = [float(r["time_s"]) for r in rows]
     series = {c: [float(r[c]) for r in rows] for c in needed[1:]}
@@ -147,6 +185,9 @@ def main():
         for body, lift, drag in BODIES:
             w[f"{body}_lift"] = mean(series[lift][s])
             w[f"{body}_drag"] = mean(series[drag][s])
+            w[f"{body}_lift_sum"] = sum(series[lift][s])
+            w[f"{body}_lift_sq"] = sum(x * x for x in series[lift][s])
+        w["samples"] = per
         w["bracket_lift_std"] = std(series["lift_bracket_n"][s])
         w["rear_strip_hz"] = dominant_frequency(t[s], rear[s])
         windows.append(w)
@@ -187,9 +228,14 @@ def main():
             for q in ("lift", "drag"):
                 xs = [w[f"{body}_{q}"] for w in members]
                 out[f"{body}_{q}_n"] = {"mean": mean(xs), "std_error": standard_error(xs)}
+            n = sum(w["samples"] for w in members)
+            m = sum(w[f"{body}_lift_sum"] for w in members) / n
+            sq = sum(w[f"{body}_lift_sq"] for w in members) / n
+            out[f"{body}_lift_n"]["std"] = math.sqrt(max(sq - m * m, 0.0))
         return out
 
     result = {"run": a.run_dir, "window_s": per * dt, "windows": len(windows),
+              "masked_samples": masked,
               "statistics_start_s": start, "separation": ratio, "states": {},
               "overall": stats(windows), "episodes": episodes}
     for i in range(2 if two else 1):
@@ -197,7 +243,9 @@ def main():
 
     print(f"{a.run_dir}: {len(windows)} windows of {per * dt * 1e3:.1f} ms from {start} s; "
           f"centre separation {ratio:.2f} (two states above {a.separation}): "
-          f"{'two states' if two else 'one state'}")
+          f"{'two states' if two else 'one state'}"
+          + (f"; {masked} samples after residual jumps above {a.mask_jumps} replaced"
+             if a.mask_jumps > 0 else ""))
     print("| state | share of time | episodes | bracket lift std (N) | rear strip peak (Hz) | "
           "strip+support lift | bracket lift | panhead lift | strip+support drag | bracket drag | "
           "panhead drag |")
@@ -209,6 +257,9 @@ def main():
                            "strip_support_drag", "bracket_drag", "panhead_drag")]
         print(f"| {name} | {s['time_share'] * 100:.0f} % | {n_ep} | {s['bracket_lift_std_n']:.1f} | "
               f"{s['rear_strip_hz']:.0f} | " + " | ".join(cells) + " |")
+    print("lift std over the samples (N): " + "; ".join(
+        f"{name}: " + ", ".join(f"{b} {st[f'{b}_lift_n']['std']:.1f}" for b, _, _ in BODIES)
+        for name, st in list(result["states"].items()) + [("overall", result["overall"])]))
     print("episodes (state, start, duration; * cut by the record's ends): " +
           ", ".join(f"{e['state']} {e['start_s']:.3f} s {e['duration_s'] * 1e3:.0f} ms"
                     f"{'*' if e['cut_by_record_end'] else ''}" for e in episodes))

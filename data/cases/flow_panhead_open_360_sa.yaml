@@ -5,11 +5,11 @@
 #   panto flow data/cases/flow_panhead_open_360_sa.yaml --out out/panhead_open_sa
 #
 # 30 quadrilateral layers growing by 1.25 in the bodies' 10 mm rings: first cells of 3.1 um,
-# the first cells' centres at y+ 0.4 on average and below 0.8 on every body (summary.json
-# reports them). 10 290 cells. The run covers 1 s of statistics after 0.05 s of start-up, the
-# time issue 28 asks for to see whether the section's flow switches between its states; about
-# 0.5 s of wall time a step on one thread, so about 3 h (docs/verification.md, "The panhead
-# with wall layers at y+ < 1").
+# the first cells' centres at y+ 0.18-0.28 on average and 0.63-0.70 at most on the three bodies
+# (summary.json reports them). 10 290 cells. The run covers 1 s of statistics after 0.05 s of
+# start-up, the time issue 28 asks for to see whether the section's flow switches between its
+# states: about 0.3 s of wall time a step on one thread, so about 1.8 h (0.5 s of it took
+# 2995 s; docs/verification.md, "The panhead with SA on three meshes").
 panhead:
   include: panhead_default
 flow:
@@ -50,8 +50,9 @@ flow:
     # One Newton step a physical step. Its residual stalls in 200 corner cells (docs), but
     # the loads do not: against 30 Newton steps of 20 vectors, one leaves 0.7-1.4 N RMS in the
     # strips' and bracket's lift and the drag over 40 steps (bench/inner_accuracy.cc), against
-    # their 150-290 N fluctuations; six (2.1 s a step) leave 0.02 N. A step counts as converged
-    # when that one Newton step took the unsteady residual to a quarter of the previous state's.
+    # their 150-290 N fluctuations and the 2.5-7.7 N that halving the step changes; six (2.1 s
+    # a step) leave 0.02 N. A step counts as converged when that one Newton step took the
+    # unsteady residual to a quarter of the previous state's, which almost none do.
     max_inner: 1
     inner_tolerance: 0.25
     extrapolate_guess: true

@@ -60,6 +60,35 @@ make_run "$work/one" 0
 python3 "$script" "$work/one" > "$work/one.txt" || fail "one state: exit $?"
 grep -q "one state" "$work/one.txt" || fail "one state: $(head -1 "$work/one.txt")"
 
+# --mask-jumps: a step whose residual grew 1e5 times put a 2e4 N spike into the bracket's lift;
+# masked, the lift's std is the sine's again (400 / sqrt(2) = 283 N; 5 N of noise).
+make_run "$work/jump" 0
+python3 - "$work/jump" <<'PY'
+import sys
+d = sys.argv[1]
+lines = open(f"{d}/forces.csv").read().splitlines()
+cols = lines[0].split(",")
+b = cols.index("lift_bracket_n")
+row = lines[4001].split(",")
+row[b] = str(float(row[b]) + 2e4)
+lines[4001] = ",".join(row)
+open(f"{d}/forces.csv", "w").write("\n".join(lines) + "\n")
+with open(f"{d}/steps.csv", "w") as f:
+    f.write("time_s,residual_drop\n")
+    for k in range(1, 8000):
+        f.write(f"{k * 5e-5},{1e5 if k == 4000 else 0.5}\n")
+PY
+python3 "$script" "$work/jump" --json "$work/raw.json" > /dev/null || fail "jump: exit $?"
+python3 "$script" "$work/jump" --mask-jumps 10 --json "$work/masked.json" > /dev/null ||
+  fail "jump masked: exit $?"
+python3 - "$work/raw.json" "$work/masked.json" <<'PY' || fail "--mask-jumps: wrong result"
+import json, sys
+raw, masked = (json.load(open(p)) for p in sys.argv[1:])
+r, m = raw["overall"]["bracket_lift_n"]["std"], masked["overall"]["bracket_lift_n"]["std"]
+assert r > 330 and abs(m - 400 / 2 ** 0.5) < 3, (r, m)
+assert masked["masked_samples"] == 11, masked["masked_samples"]
+PY
+
 # Refusals: one line on stderr, exit 2.
 refused() {  # label, arguments...
   local label=$1; shift
@@ -69,6 +98,7 @@ refused() {  # label, arguments...
 }
 refused "no run" "$work/none"
 refused "window too long" "$work/two" --window 1
+refused "no steps.csv" "$work/two" --mask-jumps 10
 sed -i 's/success/failed/' "$work/one/summary.json"
 refused "failed run" "$work/one"
 echo "panhead_states: ok"
