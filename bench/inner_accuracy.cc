@@ -15,8 +15,8 @@
 //
 // SPEC is "MAX_INNER,KRYLOV,TOLERANCE[,SUBSTEPS[,extrapolated]]": the inner iterations' cap, the
 // GMRES vectors per Newton step, the stop, and the steps per dt (1, 2 or 4). Without --variant
-// the study runs the built-in list (the laminar default's settings of the docs' table); a case
-// whose inner iterations stall (the wall-resolved panhead) needs its own.
+// the study runs the laminar default's settings of the docs' table; a case whose inner
+// iterations stall (the wall-resolved panhead) needs its own.
 //
 // Prints per variant: residual evaluations and wall seconds per dt, the steps whose inner
 // iterations stopped at their cap, and the RMS difference from the reference of the strips'
@@ -160,7 +160,19 @@ int main(int argc, char** argv) {
   std::string case_path = PANTO_SOURCE_DIR "/data/cases/flow_panhead_open_360.yaml";
   double develop_s = 0.03;
   int steps = 40;
-  std::vector<std::string> overrides, variant_specs;
+  std::vector<std::string> overrides;
+  // The settings of the docs' table for the laminar default (the first 3 x 8 is the default
+  // before 5e-5 s steps).
+  std::vector<std::string> variant_specs = {"10,20,1e-4",
+                                            "10,20,1e-4,2",
+                                            "3,8,0.03",
+                                            "2,8,0.03",
+                                            "3,8,0.03,1,extrapolated",
+                                            "1,8,0.1,2,extrapolated",
+                                            "2,8,0.1,2,extrapolated",
+                                            "2,8,0.05,2,extrapolated",
+                                            "2,8,0.03,2,extrapolated",
+                                            "1,8,0.1,4,extrapolated"};
   std::string reference_spec = "10,20,1e-4,4";
   app.add_option("case", case_path, "flow case with a panhead mesh")->check(CLI::ExistingFile);
   app.add_option("--develop-s", develop_s, "flow time developed before the variants start")
@@ -172,7 +184,7 @@ int main(int argc, char** argv) {
                  "the converged reference: MAX_INNER,KRYLOV,TOLERANCE[,SUBSTEPS[,extrapolated]]")
       ->capture_default_str();
   app.add_option("--variant", variant_specs,
-                 "a setting compared with the reference (repeatable; default: the built-in list)");
+                 "a setting compared with the reference (repeatable; replaces the default list)");
   CLI11_PARSE(app, argc, argv);
   try {
     Study s{panto::flow::LoadFlowCase(case_path, overrides), {}, 0};
@@ -185,22 +197,8 @@ int main(int argc, char** argv) {
     // 1e-4.
     Variant reference = ParseVariant(reference_spec);
     reference.label = "reference: " + reference.label;
-    std::vector<Variant> variants = {
-        {"dt, 10 x 20, stop at 1e-4", 10, 20, 1e-4},
-        {"dt/2, 10 x 20, stop at 1e-4", 10, 20, 1e-4, false, 2},
-        {"dt, 3 x 8, stop at 0.03 (the earlier default)", 3, 8, 0.03},
-        {"dt, 2 x 8, stop at 0.03", 2, 8, 0.03},
-        {"dt, 3 x 8, stop at 0.03, extrapolated", 3, 8, 0.03, true},
-        {"dt/2, 1 x 8, extrapolated", 1, 8, 0.1, true, 2},
-        {"dt/2, 2 x 8, stop at 0.1, extrapolated", 2, 8, 0.1, true, 2},
-        {"dt/2, 2 x 8, stop at 0.05, extrapolated", 2, 8, 0.05, true, 2},
-        {"dt/2, 2 x 8, stop at 0.03, extrapolated", 2, 8, 0.03, true, 2},
-        {"dt/4, 1 x 8, extrapolated", 1, 8, 0.1, true, 4},
-    };
-    if (!variant_specs.empty()) {
-      variants.clear();
-      for (const std::string& spec : variant_specs) variants.push_back(ParseVariant(spec));
-    }
+    std::vector<Variant> variants;
+    for (const std::string& spec : variant_specs) variants.push_back(ParseVariant(spec));
 
     FlowSolver developing = MakeSolver(s, nullptr);
     const panto::flow::FreestreamOptions& f = s.c.options.freestream;

@@ -87,16 +87,16 @@ def dominant_frequency(t, x, pad=4):
 
 
 def kmeans2(points):
-    """Two clusters of the points (lists of equal length) by Lloyd's iterations from the two
-    points farthest apart along the first principal spread; returns labels 0/1."""
+    """Two clusters of the points (lists of equal length) by Lloyd's iterations, started from
+    the points with the lowest and the highest first feature; returns labels 0/1 and centres."""
     lo = min(range(len(points)), key=lambda i: points[i][0])
     hi = max(range(len(points)), key=lambda i: points[i][0])
     centres = [points[lo][:], points[hi][:]]
-    labels = [0] * len(points)
+    labels = None
     for _ in range(100):
         new = [0 if sum((p[d] - centres[0][d]) ** 2 for d in range(len(p))) <=
                sum((p[d] - centres[1][d]) ** 2 for d in range(len(p))) else 1 for p in points]
-        if new == labels and _ > 0:
+        if new == labels:
             break
         labels = new
         for c in (0, 1):
@@ -121,6 +121,15 @@ def main():
         fail(f"--window {a.window}: must be positive")
     if not a.separation > 0:
         fail(f"--separation {a.separation}: must be positive")
+    if a.mask_jumps < 0:
+        fail(f"--mask-jumps {a.mask_jumps}: must be positive, or 0 for off")
+    try:
+        analyse(a)
+    except (ValueError, KeyError, IndexError) as e:
+        fail(f"{a.run_dir}: unreadable run files ({type(e).__name__}: {e})")
+
+
+def analyse(a):
     summary_path = os.path.join(a.run_dir, "summary.json")
     forces_path = os.path.join(a.run_dir, "forces.csv")
     for p in (summary_path, forces_path):
@@ -185,9 +194,7 @@ def main():
         for body, lift, drag in BODIES:
             w[f"{body}_lift"] = mean(series[lift][s])
             w[f"{body}_drag"] = mean(series[drag][s])
-            w[f"{body}_lift_sum"] = sum(series[lift][s])
-            w[f"{body}_lift_sq"] = sum(x * x for x in series[lift][s])
-        w["samples"] = per
+            w[f"{body}_lift_sq"] = mean([x * x for x in series[lift][s]])
         w["bracket_lift_std"] = std(series["lift_bracket_n"][s])
         w["rear_strip_hz"] = dominant_frequency(t[s], rear[s])
         windows.append(w)
@@ -228,9 +235,9 @@ def main():
             for q in ("lift", "drag"):
                 xs = [w[f"{body}_{q}"] for w in members]
                 out[f"{body}_{q}_n"] = {"mean": mean(xs), "std_error": standard_error(xs)}
-            n = sum(w["samples"] for w in members)
-            m = sum(w[f"{body}_lift_sum"] for w in members) / n
-            sq = sum(w[f"{body}_lift_sq"] for w in members) / n
+            # Every window holds as many samples: the record's moments are the windows' means.
+            m = out[f"{body}_lift_n"]["mean"]
+            sq = mean([w[f"{body}_lift_sq"] for w in members])
             out[f"{body}_lift_n"]["std"] = math.sqrt(max(sq - m * m, 0.0))
         return out
 
