@@ -252,6 +252,12 @@ void PrintFlow(const panto::FlowRunSummary& s) {
                  "panto: warning: %d inner updates were halved to keep density and pressure "
                  "positive\n",
                  s.inner_updates_halved);
+  if (s.jumps_taken_back > 0)
+    std::fprintf(stderr,
+                 "panto: warning: %d steps' starts or last inner updates multiplied the "
+                 "residual by more than flow.time.jump_growth and were taken back (steps.csv's "
+                 "jumps_taken_back)\n",
+                 s.jumps_taken_back);
   if (!s.outcome.ok) std::fprintf(stderr, "panto: flow failed: %s\n", s.outcome.failure.c_str());
 }
 

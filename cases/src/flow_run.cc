@@ -7,6 +7,7 @@
 #include <filesystem>
 #include <memory>
 #include <numbers>
+#include <numeric>
 #include <optional>
 
 #include "panto/cases/summary_json.h"
@@ -181,7 +182,7 @@ void Record(FlowSetup& s, const FlowCaseOptions& o, const TunnelFlow* tunnel, Fl
 
 // Each step's inner iterations and residual drop (steps.csv) and their totals.
 struct StepLog {
-  std::vector<double> t, inner, krylov, drop, norm, turbulence_drop, converged;
+  std::vector<double> t, inner, krylov, drop, norm, turbulence_drop, converged, jumps_taken_back;
   int unconverged = 0, max_inner = 0, halved_updates = 0;
   long total_inner = 0;
   std::string failure;
@@ -216,7 +217,8 @@ std::vector<std::pair<std::string, std::vector<double>*>> StepColumns(StepLog* l
           {"drop", &l->drop},
           {"norm", &l->norm},
           {"turbulence_drop", &l->turbulence_drop},
-          {"converged", &l->converged}};
+          {"converged", &l->converged},
+          {"jumps_taken_back", &l->jumps_taken_back}};
 }
 
 // Everything a run needs to continue from the end of its last step, written atomically (a
@@ -334,6 +336,7 @@ void WriteFlowTables(const std::string& out_dir, const FlowSetup& s, const FlowR
   table.Add("residual_norm", steps.norm);               // at the start of the step
   table.Add("turbulence_drop", steps.turbulence_drop);  // nu~'s equation (0 when laminar)
   table.Add("converged", steps.converged);
+  table.Add("jumps_taken_back", steps.jumps_taken_back);  // flow.time.jump_growth: 0, 1 or 2
   WriteCsvAtomic((fs::path(out_dir) / "steps.csv").string(), table);
 }
 
@@ -394,6 +397,7 @@ void Integrate(const FlowCase& c, FlowSetup& s, const TunnelFlow* tunnel,
     log.norm.push_back(r.initial_norm);
     log.turbulence_drop.push_back(r.turbulence_drop);
     log.converged.push_back(r.converged ? 1 : 0);
+    log.jumps_taken_back.push_back(r.jumps_taken_back);
     log.unconverged += r.converged ? 0 : 1;
     log.halved_updates += r.halved_updates;
     log.total_inner += r.inner_iterations;
@@ -578,6 +582,8 @@ FlowRunSummary Summarize(const FlowCase& c, const FlowSetup& s, const FlowRecord
   j.resumed_from_s = log.resumed_from_s;
   j.steps_not_converged = log.unconverged;
   j.inner_updates_halved = log.halved_updates;
+  j.jumps_taken_back = static_cast<int>(
+      std::accumulate(log.jumps_taken_back.begin(), log.jumps_taken_back.end(), 0.0));
   j.threads = solver.threads();
   j.statistics_start_s = o.run.statistics_start_s;
   SummarizeSignals(o, s, rec, &j);

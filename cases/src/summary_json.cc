@@ -390,6 +390,7 @@ nlohmann::json ToJson(const FlowRunSummary& s) {
   if (s.resumed_from_s >= 0) j["resumed_from_s"] = s.resumed_from_s;
   j["steps_not_converged"] = s.steps_not_converged;
   j["inner_updates_halved"] = s.inner_updates_halved;  // to keep the state physical
+  j["jumps_taken_back"] = s.jumps_taken_back;          // flow.time.jump_growth
   j["threads"] = s.threads;
   j["statistics_start_s"] = s.statistics_start_s;
   for (const FlowGroupSummary& g : s.groups)

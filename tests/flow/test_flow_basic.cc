@@ -223,14 +223,17 @@ TEST(FlowInnerSolver, AnExtrapolatedStartMeetsTheSameToleranceInFewerEvaluations
 // the low pressure into negative values. They are halved, not fatal, and the step goes on to
 // a physical state.
 struct VacuumRun {
-  int halved = 0, failed_steps = 0;
+  int halved = 0, backtracked = 0, failed_steps = 0;
   double min_pressure = 1e300;
+  double max_residual_drop = 0;  // the largest final over first residual of a step
 };
-VacuumRun RunTowardsVacuum(double dt, InnerSolver inner, double speed) {
+VacuumRun RunTowardsVacuum(double dt, InnerSolver inner, double speed, int max_inner = 0,
+                           double jump_growth = 10) {
   const Mesh mesh = Mesh::Build(testing::Rectangle(1.0, 0.05, 100, 2, false));
   FlowOptions o = testing::NonDimensional(0.0);
   o.time.inner_solver = inner;
-  o.time.max_inner = inner == InnerSolver::kLuSgs ? 40 : 6;
+  o.time.max_inner = max_inner > 0 ? max_inner : inner == InnerSolver::kLuSgs ? 40 : 6;
+  o.time.jump_growth = jump_growth;
   o.time.inner_tolerance = 1e-3;
   o.time.pseudo_cfl = 50;
   o.numerics.limiter = LimiterKind::kVenkatakrishnan;
@@ -245,6 +248,8 @@ VacuumRun RunTowardsVacuum(double dt, InnerSolver inner, double speed) {
   while (s.time() < 0.15 - 1e-12) {
     const StepReport r = s.Step(std::min(dt, 0.15 - s.time()));
     out.halved += r.halved_updates;
+    out.backtracked += r.jumps_taken_back;
+    out.max_residual_drop = std::max(out.max_residual_drop, r.residual_drop);
     if (r.failed) {
       ++out.failed_steps;
       break;
@@ -267,6 +272,73 @@ TEST(FlowInnerSolver, AnOvershootingUpdateIsHalvedNotFatal) {
   EXPECT_GT(r.halved, 0) << "the case no longer exercises the halving";
   EXPECT_EQ(r.failed_steps, 0);
   EXPECT_GT(r.min_pressure, 0.0);
+}
+
+TEST(FlowInnerSolver, AStartFarWorseThanThePreviousStateIsDropped) {
+  // An acoustic pulse in a closed box, one step, started three ways: from u^n (the plain
+  // start), and from a guess with the pressure doubled in the pulse's half of the box (a start
+  // with tens of times u^n's residual, as a doubled corner-cell change gave the panhead) with
+  // and without flow.time.jump_growth. The guarded step drops the guess and is the plain step.
+  const Mesh mesh = Mesh::Build(testing::Rectangle(1.0, 0.05, 100, 2, false));
+  auto run = [&](bool guess, double jump_growth) {
+    FlowOptions o = testing::NonDimensional(0.0);
+    o.time.inner_solver = InnerSolver::kNewtonKrylov;
+    o.time.max_inner = 2;
+    o.time.jump_growth = jump_growth;
+    o.reference.length_m = 0.05;
+    std::vector<BoundaryCondition> bcs;
+    for (const char* g : {"left", "right", "bottom", "top"})
+      bcs.push_back(Condition(g, BoundaryKind::kSlip));
+    FlowSolver s(mesh, o, bcs);
+    s.Initialize([](const Vec2& x, double) {
+      return State(1.0, 0, 0, 1.0 + 0.01 * std::exp(-std::pow((x.x() - 0.3) / 0.05, 2)));
+    });
+    Eigen::Matrix4Xd start = s.conservative();
+    for (int c = 0; c < mesh.num_cells(); ++c)
+      if (mesh.cell_centroid(c).x() < 0.5) start(3, c) *= 2;  // total energy: p doubled
+    // The plain start's first residual, the guess's reference (as the coupling passes it).
+    const FlowSolver::Checkpoint before = s.Save();
+    const double reference_norm = s.Step(0.01).initial_norm;
+    s.Restore(before);
+    FlowSolver::WarmStart warm;
+    warm.guess = guess ? &start : nullptr;
+    warm.reference_norm = reference_norm;
+    const StepReport r = guess ? s.Step(0.01, mesh.nodes(), warm) : s.Step(0.01);
+    return std::make_pair(r, Eigen::Matrix4Xd(s.conservative()));
+  };
+  const auto [plain, plain_u] = run(false, 10);
+  const auto [guarded, guarded_u] = run(true, 10);
+  const auto [unguarded, unguarded_u] = run(true, 0);
+  const double guarded_diff = (guarded_u - plain_u).cwiseAbs().maxCoeff();
+  const double unguarded_diff = (unguarded_u - plain_u).cwiseAbs().maxCoeff();
+  std::printf(
+      "a doubled-pressure start: guarded step %d start dropped, %.3g from the plain step; "
+      "unguarded %.3g from it (final/first residual %.3g against the plain %.3g)\n",
+      guarded.jumps_taken_back, guarded_diff, unguarded_diff, unguarded.residual_drop,
+      plain.residual_drop);
+  EXPECT_EQ(guarded.jumps_taken_back, 1);
+  EXPECT_EQ(unguarded.jumps_taken_back, 0);
+  EXPECT_EQ(plain.jumps_taken_back, 0);
+  EXPECT_LT(guarded_diff, 1e-12);
+  EXPECT_GT(unguarded_diff, 1e-4) << "the bad start no longer differs from the plain one";
+}
+
+TEST(FlowInnerSolver, AStepsLastUpdateThatMultipliedTheResidualIsTakenBack) {
+  // The same rarefactions with two Newton steps a step: the last update of one step multiplies
+  // the unsteady residual 23 times, and the step would end 4.5 times above its start. Taken
+  // back along its direction (flow.time.jump_growth: 10), no step ends above where it started.
+  const VacuumRun guarded = RunTowardsVacuum(0.02, InnerSolver::kNewtonKrylov, 1.0, 2, 10);
+  const VacuumRun plain = RunTowardsVacuum(0.02, InnerSolver::kNewtonKrylov, 1.0, 2, 0);
+  std::printf(
+      "123 problem, two Newton steps a step: largest final/first residual %.3g with "
+      "jump_growth 10 (%d updates taken back), %.3g with 0\n",
+      guarded.max_residual_drop, guarded.backtracked, plain.max_residual_drop);
+  EXPECT_GT(plain.max_residual_drop, 2.0) << "the case no longer exercises the guard";
+  EXPECT_EQ(plain.backtracked, 0);
+  EXPECT_GE(guarded.backtracked, 1);
+  EXPECT_LE(guarded.max_residual_drop, 1.0);
+  EXPECT_EQ(guarded.failed_steps, 0);
+  EXPECT_GT(guarded.min_pressure, 0.0);
 }
 
 }  // namespace

@@ -260,6 +260,7 @@ ModelStatus CfdAeroLoads::AdvanceInSteps(const AeroWindow& window, double dt_s, 
       warmup_bar_->Update(solver_->time() + warmup_s_, "t = " + FormatReal(solver_->time()) + " s");
     if (!r.converged) ++not_converged_;
     halved_updates_ += r.halved_updates;
+    jumps_taken_back_ += r.jumps_taken_back;
     if (r.failed) {
       // The next attempt must not warm-start from a failed state.
       warm_t0_ = warm_t1_ = std::numeric_limits<double>::quiet_NaN();
@@ -325,6 +326,7 @@ std::vector<ModelCounter> CfdAeroLoads::Counters() const {
           {"flow_residual_evaluations",
            static_cast<double>(evaluations_offset_ + solver_->residual_evaluations())},
           {"flow_halved_updates", static_cast<double>(halved_updates_)},
+          {"flow_jumps_taken_back", static_cast<double>(jumps_taken_back_)},
           {"warmup_s", warmup_s_, false},
           {"warmup_wall_s", warmup_wall_s_, false}};
 }
@@ -334,6 +336,10 @@ std::vector<std::string> CfdAeroLoads::Warnings() const {
   if (halved_updates_ > 0)
     w.push_back(std::to_string(halved_updates_) +
                 " inner updates of the flow were halved to keep density and pressure positive");
+  if (jumps_taken_back_ > 0)
+    w.push_back(std::to_string(jumps_taken_back_) +
+                " flow steps' starts or last inner updates multiplied the residual by more than "
+                "flow.time.jump_growth and were taken back");
   if (not_converged_ > 0)
     w.push_back(std::to_string(not_converged_) +
                 " flow steps ended at flow.time.max_inner before the inner residual fell by "
@@ -349,6 +355,7 @@ void CfdAeroLoads::Save(Hdf5Writer& h5, const std::string& g) const {
   h5.WriteScalar(g + "/steps", static_cast<double>(steps_));
   h5.WriteScalar(g + "/steps_not_converged", static_cast<double>(not_converged_));
   h5.WriteScalar(g + "/halved_updates", static_cast<double>(halved_updates_));
+  h5.WriteScalar(g + "/jumps_taken_back", static_cast<double>(jumps_taken_back_));
   h5.WriteScalar(g + "/residual_evaluations",
                  static_cast<double>(evaluations_offset_ + solver_->residual_evaluations()));
   h5.WriteScalar(g + "/warmup_wall_s", warmup_wall_s_);
@@ -372,6 +379,7 @@ void CfdAeroLoads::Restore(const Hdf5Reader& h5, const std::string& g) {
   steps_ = static_cast<long>(h5.Scalar(g + "/steps"));
   not_converged_ = static_cast<long>(h5.Scalar(g + "/steps_not_converged"));
   halved_updates_ = static_cast<long>(h5.Scalar(g + "/halved_updates"));
+  jumps_taken_back_ = static_cast<long>(h5.Scalar(g + "/jumps_taken_back"));
   evaluations_offset_ =
       static_cast<long>(h5.Scalar(g + "/residual_evaluations")) - solver_->residual_evaluations();
   warmup_wall_s_ = h5.Scalar(g + "/warmup_wall_s");

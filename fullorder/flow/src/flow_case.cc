@@ -126,6 +126,12 @@ void BindKeys(KeySchema& schema, FlowCaseOptions* o) {
   schema.Integer("flow.time.factorise_every", &t->factorise_every, Range::AtLeast(1),
                  "sparse_lu: inner iterations one factorisation serves, counted across steps "
                  "(made afresh when the time step changes)");
+  schema.Real("flow.time.jump_growth", &t->jump_growth, "", Range::NonNegative(),
+              "dual time: a step's extrapolated or warm start with more than this times the "
+              "previous state's unsteady residual starts from the previous state instead, and "
+              "a last inner update that multiplies the residual by more than this is taken "
+              "back along its direction to the part of it with the least residual (0 or > 1; "
+              "0: never)");
   schema.Integer("flow.time.krylov_dimension", &t->krylov_dimension, Range::AtLeast(1),
                  "newton_krylov: GMRES vectors (residual evaluations) per Newton step");
   schema.Real("flow.time.krylov_tolerance", &t->krylov_tolerance, "", Range{0, 1, true, true},

@@ -79,6 +79,9 @@ bool FlowOptions::IsValid(std::string* error) const {
   if (time.factorise_every < 1)
     return fail("flow.time.factorise_every = " + std::to_string(time.factorise_every) +
                 ": must be >= 1");
+  if (!(time.jump_growth == 0 || time.jump_growth > 1))
+    return fail("flow.time.jump_growth = " + FormatReal(time.jump_growth) +
+                ": must be 0 (never take an update back) or > 1");
   if (time.krylov_dimension < 1)
     return fail("flow.time.krylov_dimension = " + std::to_string(time.krylov_dimension) +
                 ": must be >= 1");

@@ -23,6 +23,8 @@ using namespace kernels;
 namespace {
 // Spalart-Allmaras sweeps per inner iteration of the mean flow (flow_turbulence.cc).
 constexpr int kTurbulenceSweeps = 2;
+// The parts of an update that jumped (flow.time.jump_growth) tried: 1/2, 1/4, ... 1/64.
+constexpr int kBacktracks = 6;
 }  // namespace
 
 double FlowSolver::UnsteadyNorm(const Eigen::Matrix4Xd& r) const {
@@ -446,7 +448,43 @@ bool FlowSolver::ApplyInnerUpdate(StepReport* report) {
     ++report->halved_updates;
     report->message.clear();
   }
+  update_fraction_ = fraction;
   return physical;
+}
+
+double FlowSolver::BacktrackInnerUpdate(double t_new, double norm_before) {
+  // A Newton update whose linear model said it would lower the residual and which multiplied
+  // it instead left the region where the model holds (the 123 problem's last update of a step
+  // with two Newton steps: 23 times the residual it started from, the step ending 4.5 times
+  // above its start). The same direction, shorter, is what a line search keeps. Every part of
+  // the update is physical: the states with positive density and pressure form a convex set,
+  // and both ends of the update are in it.
+  const bool turbulent = options_.turbulence.active();
+  auto evaluate = [&] {
+    if (turbulent) ComputeEddyViscosity();
+    UnsteadyResidual(u_, t_new, residual_);
+    return UnsteadyNorm(residual_);
+  };
+  double fraction = update_fraction_;  // u_ = u_before + fraction du_
+  double best_fraction = 0, best_norm = norm_before;
+  for (int k = 0; k < kBacktracks; ++k) {
+    u_ -= 0.5 * fraction * du_;
+    fraction *= 0.5;
+    const double norm = evaluate();
+    if (norm < best_norm) {
+      best_norm = norm;
+      best_fraction = fraction;
+    }
+    if (norm <= norm_before) break;
+  }
+  if (fraction != best_fraction) {
+    u_ += (best_fraction - fraction) * du_;
+    best_norm = evaluate();
+  }
+  update_fraction_ = best_fraction;
+  // The factorisation may be what misled the update: the next one is made afresh.
+  factorised_ = false;
+  return best_norm;
 }
 
 void FlowSolver::FinishDualTimeStep(double dt, double t_new) {
@@ -494,6 +532,7 @@ StepReport FlowSolver::StepDualTime(double dt) {
   const bool turbulent = options_.turbulence.active();
   const double tolerance = options_.time.inner_tolerance;
   double norm0 = 0, norm = 0, nt_norm0 = 0, nt_norm = 0;
+  double norm_before = 0;  // the norm the last update started from
   int iteration = 0;
   // The limiter switches wherever an extremum of the reconstruction moves past a face, so an
   // inner iteration's residual is not differentiable there, and Newton's iterations can cycle
@@ -507,6 +546,34 @@ StepReport FlowSolver::StepDualTime(double dt) {
     if (turbulent) ComputeEddyViscosity();
     UnsteadyResidual(u_, t_new, residual_);
     norm = UnsteadyNorm(residual_);
+    // Residual jumps (flow.time.jump_growth, default 10: the wall-resolved panhead's
+    // unconverged steps end at 0.5-2 times the residual they start from, 99 % of them, and a
+    // thin tail reaches 3e5; docs/verification.md, "Steps that went wrong").
+    // A start that is not the previous state (extrapolated, or the coupling's guess) with far
+    // more residual than the previous state has: on the wall-resolved panhead with one Newton
+    // step a step the extrapolated start of t = 0.07865 s had 5.4e6 against u^n's 12.5, the
+    // one update took it to 2.4e6, and the strips' lift spiked to -2481 N. The step starts
+    // from u^n instead.
+    const double jump = options_.time.jump_growth;
+    if (jump > 0 && iteration == 0 && reference_norm > 0 && norm > jump * reference_norm) {
+      u_ = u_n_;
+      if (turbulent) {
+        nt_ = nt_n_;
+        ComputeEddyViscosity();
+      }
+      UnsteadyResidual(u_, t_new, residual_);
+      norm = UnsteadyNorm(residual_);
+      ++report.jumps_taken_back;
+    }
+    // The last update a step may take, had it multiplied the residual, would be the state the
+    // step ends with. (An earlier one is left to the updates after it: through the 123
+    // problem's rarefactions Newton passes a residual 23 times its start and converges from
+    // there, where taking that update back ends the run.)
+    if (jump > 0 && iteration == options_.time.max_inner && iteration > 0 &&
+        norm > jump * norm_before && norm > tolerance * norm0) {
+      norm = BacktrackInnerUpdate(t_new, norm_before);
+      ++report.jumps_taken_back;
+    }
     if (turbulent) nt_norm = TurbulenceResidual();
     if (iteration == 0) {
       norm0 = reference_norm > 0 ? reference_norm : norm;
@@ -538,6 +605,8 @@ StepReport FlowSolver::StepDualTime(double dt) {
       ComputeEddyViscosity();
       UnsteadyResidual(u_, t_new, residual_);
     }
+    // (With SA the update starts from the residual just re-evaluated.)
+    norm_before = turbulent ? UnsteadyNorm(residual_) : norm;
     ComputeSpectralRadii();
     if (!RefreshImplicitOperator()) {
       report.message = "flow: the implicit operator is singular at t = " + FormatReal(t_new) + " s";

@@ -205,7 +205,8 @@ struct FlowRunSummary {
   int inner_iterations_max = 0;
   double krylov_iterations_mean = 0, residual_evaluations_per_step = 0;
   double factorisations_per_step = 0;  // sparse_lu: the mean flow's operator
-  int steps_not_converged = 0, inner_updates_halved = 0, threads = 1;
+  int steps_not_converged = 0, inner_updates_halved = 0, jumps_taken_back = 0;
+  int threads = 1;
   double statistics_start_s = 0;
   std::vector<FlowGroupSummary> groups;
   // A panhead mesh: forces in newtons per part.

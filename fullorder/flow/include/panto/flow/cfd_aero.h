@@ -139,7 +139,7 @@ class CfdAeroLoads final : public WindowedAeroLoadModel {
   // The running mean at the accepted state and after the last Advance.
   PanheadForces mean_accepted_, mean_;
   bool mean_started_ = false;
-  long steps_ = 0, not_converged_ = 0, halved_updates_ = 0;
+  long steps_ = 0, not_converged_ = 0, halved_updates_ = 0, jumps_taken_back_ = 0;
   // Residual evaluations before this solver was made (a resumed run's earlier part).
   long evaluations_offset_ = 0;
   double warmup_wall_s_ = 0;

@@ -79,6 +79,11 @@ struct TimeOptions {
   // sparse_lu: inner iterations a factorisation serves, counted across steps, >= 1. Also made
   // afresh when BDF2's time term changes, after a restored checkpoint and after a failed step.
   int factorise_every = 1;
+  // Dual time: a start (extrapolated or warm) with more than this times the previous state's
+  // unsteady residual is replaced by the previous state, and a step's last inner update that
+  // multiplies the residual by more than this is taken back along its direction
+  // (FlowSolver::BacktrackInnerUpdate); 0: never.
+  double jump_growth = 10.0;
   double krylov_tolerance = 0.1;  // Newton-Krylov: linear residual drop per Newton step (or
                                   // less, when half of it reaches the inner tolerance)
   double cfl = 0.8;               // explicit Runge-Kutta: limit on the acoustic CFL number
@@ -126,13 +131,16 @@ struct GroupForce {
 };
 
 struct StepReport {
-  double time_s = 0;           // time reached
-  int inner_iterations = 0;    // dual time (Newton steps for newton_krylov); 0 for explicit steps
-  int krylov_iterations = 0;   // newton_krylov: GMRES vectors (residual evaluations) in the step
-  double residual_drop = 0;    // final / first inner residual norm
-  double initial_norm = 0;     // dual time: the norm the inner tolerance was measured against
-  bool converged = true;       // false: the inner iterations hit max_inner
-  int halved_updates = 0;      // dual time: inner updates halved to keep the state physical
+  double time_s = 0;          // time reached
+  int inner_iterations = 0;   // dual time (Newton steps for newton_krylov); 0 for explicit steps
+  int krylov_iterations = 0;  // newton_krylov: GMRES vectors (residual evaluations) in the step
+  double residual_drop = 0;   // final / first inner residual norm
+  double initial_norm = 0;    // dual time: the norm the inner tolerance was measured against
+  bool converged = true;      // false: the inner iterations hit max_inner
+  int halved_updates = 0;     // dual time: inner updates halved to keep the state physical
+  // Dual time: the start and the last inner update, each counted if it was taken back for
+  // multiplying the unsteady residual by more than TimeOptions::jump_growth (0, 1 or 2).
+  int jumps_taken_back = 0;
   double turbulence_drop = 0;  // Spalart-Allmaras: final / first residual norm of nu~'s equation
   bool failed = false;         // non-physical state (negative density or pressure)
   std::string message;         // what failed, where
@@ -274,6 +282,11 @@ class FlowSolver {
   void BeginDualTimeStep(double dt);
   double InitialGuess(double dt, double t_new);
   bool ApplyInnerUpdate(StepReport* report);
+  // An inner update that multiplied the unsteady residual by more than jump_growth, taken back
+  // to the part of it (1/2, 1/4, ... 1/64, or none) with the least residual; residual_ and the
+  // eddy viscosity are left at the kept state. Returns the kept state's norm.
+  double BacktrackInnerUpdate(double t_new, double norm_before);
+  double update_fraction_ = 1.0;  // the part of du_ the last ApplyInnerUpdate kept
   void FinishDualTimeStep(double dt, double t_new);
   // A step that found no physical state: the state back to t^n, `report` marked failed.
   StepReport FailStep(int iteration, StepReport report);
