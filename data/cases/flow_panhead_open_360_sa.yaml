@@ -8,8 +8,8 @@
 # the first cells' centres at y+ 0.18-0.28 on average and 0.63-0.70 at most on the three bodies
 # (summary.json reports them). 10 290 cells. The run covers 1 s of statistics after 0.05 s of
 # start-up, the time issue 28 asks for to see whether the section's flow switches between its
-# states: about 0.3 s of wall time a step on one thread, so about 1.8 h (0.5 s of it took
-# 2995 s; docs/verification.md, "The panhead with SA on three meshes").
+# states: about 0.27 s of wall time a step on one thread, so about 1.5 h (5564 s measured;
+# docs/verification.md, "The panhead with SA on the case's mesh for 1 s").
 panhead:
   include: panhead_default
 flow:
