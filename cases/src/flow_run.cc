@@ -267,6 +267,11 @@ void ReadFlowRunCheckpoint(const std::string& path, FlowSetup& s, FlowRecord* re
                   " holds ", (*cols)[k].size(), " samples, /record/time ", record->time.size());
     }
   for (const auto& [name, col] : StepColumns(log)) {
+    // A checkpoint from before flow.time.jump_growth has no such column: none were taken back.
+    if (name == "jumps_taken_back" && !h5.Has("/steps/" + name)) {
+      col->assign(record->time.empty() ? 0 : record->time.size() - 1, 0.0);
+      continue;
+    }
     *col = h5.Vector("/steps/" + name);
     PANTO_CHECK(col->size() + 1 == record->time.size(), path, ": /steps/", name, " holds ",
                 col->size(), " steps, /record/time ", record->time.size(), " samples");

@@ -379,7 +379,9 @@ void CfdAeroLoads::Restore(const Hdf5Reader& h5, const std::string& g) {
   steps_ = static_cast<long>(h5.Scalar(g + "/steps"));
   not_converged_ = static_cast<long>(h5.Scalar(g + "/steps_not_converged"));
   halved_updates_ = static_cast<long>(h5.Scalar(g + "/halved_updates"));
-  jumps_taken_back_ = static_cast<long>(h5.Scalar(g + "/jumps_taken_back"));
+  // (A checkpoint from before flow.time.jump_growth has no count: none were taken back.)
+  jumps_taken_back_ =
+      h5.Has(g + "/jumps_taken_back") ? static_cast<long>(h5.Scalar(g + "/jumps_taken_back")) : 0;
   evaluations_offset_ =
       static_cast<long>(h5.Scalar(g + "/residual_evaluations")) - solver_->residual_evaluations();
   warmup_wall_s_ = h5.Scalar(g + "/warmup_wall_s");
