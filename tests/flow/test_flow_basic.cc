@@ -18,6 +18,14 @@ constexpr double kFreeStreamTolerance = 1e-12;
 
 using testing::MaxDeviation;
 
+// testing::Rectangle's four sides as slip walls: a closed channel.
+std::vector<BoundaryCondition> SlipBox() {
+  std::vector<BoundaryCondition> bcs;
+  for (const char* g : {"left", "right", "bottom", "top"})
+    bcs.push_back(Condition(g, BoundaryKind::kSlip));
+  return bcs;
+}
+
 TEST(FlowFreeStream, PreservedOnADistortedMixedMesh) {
   MeshData data = testing::Rectangle(1.0, 1.0, 16, 16, false);
   testing::SplitHalfTheQuads(data);
@@ -68,10 +76,7 @@ double SodL1(int nx, bool triangles, LimiterKind limiter) {
   o.time.scheme = TimeScheme::kExplicitRk3;
   o.numerics.limiter = limiter;
   o.reference.length_m = 0.05;
-  std::vector<BoundaryCondition> bcs;
-  for (const char* g : {"left", "right", "bottom", "top"})
-    bcs.push_back(Condition(g, BoundaryKind::kSlip));
-  FlowSolver s(mesh, o, bcs);
+  FlowSolver s(mesh, o, SlipBox());
   s.Initialize([](const Vec2& x, double) {
     return x.x() < 0.5 ? State(1.0, 0, 0, 1.0) : State(0.125, 0, 0, 0.1);
   });
@@ -238,10 +243,7 @@ VacuumRun RunTowardsVacuum(double dt, InnerSolver inner, double speed, int max_i
   o.time.pseudo_cfl = 50;
   o.numerics.limiter = LimiterKind::kVenkatakrishnan;
   o.reference.length_m = 0.05;
-  std::vector<BoundaryCondition> bcs;
-  for (const char* g : {"left", "right", "bottom", "top"})
-    bcs.push_back(Condition(g, BoundaryKind::kSlip));
-  FlowSolver s(mesh, o, bcs);
+  FlowSolver s(mesh, o, SlipBox());
   s.Initialize(
       [speed](const Vec2& x, double) { return State(1.0, x.x() < 0.5 ? -speed : speed, 0, 0.4); });
   VacuumRun out;
@@ -277,7 +279,7 @@ TEST(FlowInnerSolver, AnOvershootingUpdateIsHalvedNotFatal) {
 TEST(FlowInnerSolver, AStartFarWorseThanThePreviousStateIsDropped) {
   // An acoustic pulse in a closed box, one step, started three ways: from u^n (the plain
   // start), and from a guess with the pressure doubled in the pulse's half of the box (a start
-  // with tens of times u^n's residual, as a doubled corner-cell change gave the panhead) with
+  // with tens of times u^n's residual, as an extrapolated start gave the panhead) with
   // and without flow.time.jump_growth. The guarded step drops the guess and is the plain step.
   const Mesh mesh = Mesh::Build(testing::Rectangle(1.0, 0.05, 100, 2, false));
   auto run = [&](bool guess, double jump_growth) {
@@ -286,10 +288,7 @@ TEST(FlowInnerSolver, AStartFarWorseThanThePreviousStateIsDropped) {
     o.time.max_inner = 2;
     o.time.jump_growth = jump_growth;
     o.reference.length_m = 0.05;
-    std::vector<BoundaryCondition> bcs;
-    for (const char* g : {"left", "right", "bottom", "top"})
-      bcs.push_back(Condition(g, BoundaryKind::kSlip));
-    FlowSolver s(mesh, o, bcs);
+    FlowSolver s(mesh, o, SlipBox());
     s.Initialize([](const Vec2& x, double) {
       return State(1.0, 0, 0, 1.0 + 0.01 * std::exp(-std::pow((x.x() - 0.3) / 0.05, 2)));
     });

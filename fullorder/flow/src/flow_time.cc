@@ -452,6 +452,12 @@ bool FlowSolver::ApplyInnerUpdate(StepReport* report) {
   return physical;
 }
 
+double FlowSolver::EvaluateUnsteadyNorm(double t_new) {
+  if (options_.turbulence.active()) ComputeEddyViscosity();
+  UnsteadyResidual(u_, t_new, residual_);
+  return UnsteadyNorm(residual_);
+}
+
 double FlowSolver::BacktrackInnerUpdate(double t_new, double norm_before) {
   // A Newton update whose linear model said it would lower the residual and which multiplied
   // it instead left the region where the model holds (the 123 problem's last update of a step
@@ -459,18 +465,12 @@ double FlowSolver::BacktrackInnerUpdate(double t_new, double norm_before) {
   // above its start). The same direction, shorter, is what a line search keeps. Every part of
   // the update is physical: the states with positive density and pressure form a convex set,
   // and both ends of the update are in it.
-  const bool turbulent = options_.turbulence.active();
-  auto evaluate = [&] {
-    if (turbulent) ComputeEddyViscosity();
-    UnsteadyResidual(u_, t_new, residual_);
-    return UnsteadyNorm(residual_);
-  };
   double fraction = update_fraction_;  // u_ = u_before + fraction du_
   double best_fraction = 0, best_norm = norm_before;
   for (int k = 0; k < kBacktracks; ++k) {
     u_ -= 0.5 * fraction * du_;
     fraction *= 0.5;
-    const double norm = evaluate();
+    const double norm = EvaluateUnsteadyNorm(t_new);
     if (norm < best_norm) {
       best_norm = norm;
       best_fraction = fraction;
@@ -479,7 +479,7 @@ double FlowSolver::BacktrackInnerUpdate(double t_new, double norm_before) {
   }
   if (fraction != best_fraction) {
     u_ += (best_fraction - fraction) * du_;
-    best_norm = evaluate();
+    best_norm = EvaluateUnsteadyNorm(t_new);
   }
   update_fraction_ = best_fraction;
   // The factorisation may be what misled the update: the next one is made afresh.
@@ -541,28 +541,22 @@ StepReport FlowSolver::StepDualTime(double dt) {
   // (A first-order scheme has no limiter, and `none`'s is all ones: keeping either is a no-op.)
   const int freeze_after = options_.numerics.freeze_limiter_after;
   step_limiter_frozen_ = false;
+  // Residual jumps (flow.time.jump_growth, default 10: the wall-resolved panhead's
+  // unconverged steps end at 0.5-2 times the residual they start from, 99 % of them, and a
+  // thin tail reaches 3e5; docs/verification.md, "Steps that went wrong").
+  // A start that is not the previous state (extrapolated, or the coupling's guess) with far
+  // more residual than the previous state has: on the wall-resolved panhead with one Newton
+  // step a step the extrapolated start of t = 0.07865 s had 5.4e6 against u^n's 12.5, the
+  // one update took it to 2.4e6, and the strips' lift spiked to -2481 N. The step starts
+  // from u^n instead.
+  const double jump = options_.time.jump_growth;
   for (;; ++iteration) {
     if (freeze_after > 0 && iteration == freeze_after) step_limiter_frozen_ = true;
-    if (turbulent) ComputeEddyViscosity();
-    UnsteadyResidual(u_, t_new, residual_);
-    norm = UnsteadyNorm(residual_);
-    // Residual jumps (flow.time.jump_growth, default 10: the wall-resolved panhead's
-    // unconverged steps end at 0.5-2 times the residual they start from, 99 % of them, and a
-    // thin tail reaches 3e5; docs/verification.md, "Steps that went wrong").
-    // A start that is not the previous state (extrapolated, or the coupling's guess) with far
-    // more residual than the previous state has: on the wall-resolved panhead with one Newton
-    // step a step the extrapolated start of t = 0.07865 s had 5.4e6 against u^n's 12.5, the
-    // one update took it to 2.4e6, and the strips' lift spiked to -2481 N. The step starts
-    // from u^n instead.
-    const double jump = options_.time.jump_growth;
+    norm = EvaluateUnsteadyNorm(t_new);
     if (jump > 0 && iteration == 0 && reference_norm > 0 && norm > jump * reference_norm) {
       u_ = u_n_;
-      if (turbulent) {
-        nt_ = nt_n_;
-        ComputeEddyViscosity();
-      }
-      UnsteadyResidual(u_, t_new, residual_);
-      norm = UnsteadyNorm(residual_);
+      if (turbulent) nt_ = nt_n_;
+      norm = EvaluateUnsteadyNorm(t_new);
       ++report.jumps_taken_back;
     }
     // The last update a step may take, had it multiplied the residual, would be the state the
@@ -605,8 +599,10 @@ StepReport FlowSolver::StepDualTime(double dt) {
       ComputeEddyViscosity();
       UnsteadyResidual(u_, t_new, residual_);
     }
-    // (With SA the update starts from the residual just re-evaluated.)
-    norm_before = turbulent ? UnsteadyNorm(residual_) : norm;
+    // What the last update starts from, for the guard above (with SA, the residual just
+    // re-evaluated; a norm costs a pass over the cells, so only when the guard reads it).
+    if (jump > 0 && iteration + 1 == options_.time.max_inner)
+      norm_before = turbulent ? UnsteadyNorm(residual_) : norm;
     ComputeSpectralRadii();
     if (!RefreshImplicitOperator()) {
       report.message = "flow: the implicit operator is singular at t = " + FormatReal(t_new) + " s";

@@ -286,6 +286,9 @@ class FlowSolver {
   // to the part of it (1/2, 1/4, ... 1/64, or none) with the least residual; residual_ and the
   // eddy viscosity are left at the kept state. Returns the kept state's norm.
   double BacktrackInnerUpdate(double t_new, double norm_before);
+  // The unsteady residual of u_ at t_new into residual_ (the eddy viscosity first, with SA),
+  // and its norm.
+  double EvaluateUnsteadyNorm(double t_new);
   double update_fraction_ = 1.0;  // the part of du_ the last ApplyInnerUpdate kept
   void FinishDualTimeStep(double dt, double t_new);
   // A step that found no physical state: the state back to t^n, `report` marked failed.
