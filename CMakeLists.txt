@@ -38,6 +38,13 @@ find_library(GMSH_LIBRARY gmsh REQUIRED)
 add_library(panto_gmsh INTERFACE IMPORTED)
 target_include_directories(panto_gmsh INTERFACE ${GMSH_INCLUDE_DIR})
 target_link_libraries(panto_gmsh INTERFACE ${GMSH_LIBRARY})
+# UMFPACK (SuiteSparse, libsuitesparse-dev) factorises the wall-resolved flow's implicit
+# operators; it ships no CMake package either.
+find_path(UMFPACK_INCLUDE_DIR umfpack.h PATH_SUFFIXES suitesparse REQUIRED)
+find_library(UMFPACK_LIBRARY umfpack REQUIRED)
+add_library(panto_umfpack INTERFACE IMPORTED)
+target_include_directories(panto_umfpack INTERFACE ${UMFPACK_INCLUDE_DIR})
+target_link_libraries(panto_umfpack INTERFACE ${UMFPACK_LIBRARY})
 # The flow solver's loops run on OpenMP threads.
 find_package(OpenMP REQUIRED COMPONENTS CXX)
 # Sweeps over MPI ranks (`mpirun -n N panto sweep ...`): OpenMPI from Debian (libopenmpi-dev),

@@ -47,7 +47,8 @@ endforeach()
 target_include_directories(panto_fullorder PUBLIC $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
 target_link_libraries(panto_fullorder PUBLIC panto::core OpenMP::OpenMP_CXX
                       PRIVATE $<BUILD_INTERFACE:panto_warnings> PkgConfig::FFTW3
-                              $<BUILD_INTERFACE:panto_gmsh> ${GMSH_LIBRARY})
+                              $<BUILD_INTERFACE:panto_gmsh> ${GMSH_LIBRARY}
+                              $<BUILD_INTERFACE:panto_umfpack> ${UMFPACK_LIBRARY})
 target_compile_definitions(panto_fullorder PRIVATE PANTO_VERSION="${PROJECT_VERSION}")
 install(TARGETS panto_fullorder EXPORT pantoTargets)
 # The 1D tunnel flow's loops vectorise only when sqrt need not set errno and floating-point

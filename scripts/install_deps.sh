@@ -16,6 +16,7 @@ packages=(
   libhdf5-dev          # snapshots (C and C++ bindings)
   libgmsh-dev          # meshes for the 2D flow solver (generation and .msh files)
   libfftw3-dev         # Welch power spectral densities
+  libsuitesparse-dev   # UMFPACK 5: the wall-resolved flow's sparse LU
   libgtest-dev libgmock-dev
   libbenchmark-dev     # bench/
   libopenmpi-dev openmpi-bin  # MPI sweeps (mpirun -n N panto sweep ...)

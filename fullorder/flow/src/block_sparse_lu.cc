@@ -1,16 +1,31 @@
 #include "panto/flow/block_sparse_lu.h"
 
+#include <umfpack.h>
 #include <Eigen/SparseCore>
-#include <Eigen/SparseLU>
 
 #include "panto/core/error.h"
 
 namespace panto::flow {
 
+// UMFPACK rather than Eigen's SparseLU: on the wall-resolved panhead's mean-flow operator
+// (41 160 unknowns) its solves take 7.7 ms against 13.8 and its factorisations 338 ms against
+// 572, from fill no larger (docs/design_notes.md, "The direct solver"). The symbolic analysis
+// (the ordering, AMD on the pattern plus its transpose) is made once for the pattern; every
+// factorisation pivots afresh.
 struct BlockSparseLu::Impl {
-  Eigen::SparseMatrix<double> matrix;
-  Eigen::SparseLU<Eigen::SparseMatrix<double>, Eigen::COLAMDOrdering<int>> lu;
-  mutable Eigen::VectorXd work;
+  Eigen::SparseMatrix<double> matrix;  // compressed columns, as UMFPACK reads them
+  void* symbolic = nullptr;
+  void* numeric = nullptr;
+  double control[UMFPACK_CONTROL];
+  mutable double info[UMFPACK_INFO];
+  mutable Eigen::VectorXd rhs;        // the right-hand side, when x aliases it
+  mutable std::vector<int> int_work;  // umfpack_di_wsolve's workspace, so a solve allocates none
+  mutable std::vector<double> work;
+
+  ~Impl() {
+    if (numeric) umfpack_di_free_numeric(&numeric);
+    if (symbolic) umfpack_di_free_symbolic(&symbolic);
+  }
 };
 
 BlockSparseLu::BlockSparseLu(const Mesh& mesh, int block)
@@ -57,21 +72,50 @@ BlockSparseLu::BlockSparseLu(const Mesh& mesh, int block)
     }
   }
   std::fill(values_, values_ + a.nonZeros(), 0.0);
-  impl_->lu.analyzePattern(a);
-  impl_->work.resize(b * nc);
+  Impl& m = *impl_;
+  umfpack_di_defaults(m.control);
+  // GMRES and the inner iterations correct what a solve leaves; iterative refinement would
+  // cost two more products with the matrix per solve for nothing they need.
+  m.control[UMFPACK_IRSTEP] = 0;
+  const int n = b * nc;
+  const int status = umfpack_di_symbolic(n, n, a.outerIndexPtr(), a.innerIndexPtr(), values_,
+                                         &m.symbolic, m.control, m.info);
+  PANTO_CHECK(status == UMFPACK_OK, "flow: UMFPACK could not analyse the implicit operator's ",
+              "pattern (", n, " unknowns): status ", status);
+  m.rhs.resize(n);
+  m.int_work.resize(n);
+  m.work.resize(5 * static_cast<size_t>(n));
 }
 
 BlockSparseLu::~BlockSparseLu() = default;
 
 bool BlockSparseLu::Factorize() {
-  impl_->lu.factorize(impl_->matrix);
-  return impl_->lu.info() == Eigen::Success;
+  Impl& m = *impl_;
+  if (m.numeric) umfpack_di_free_numeric(&m.numeric);
+  const Eigen::SparseMatrix<double>& a = m.matrix;
+  const int status = umfpack_di_numeric(a.outerIndexPtr(), a.innerIndexPtr(), a.valuePtr(),
+                                        m.symbolic, &m.numeric, m.control, m.info);
+  if (status == UMFPACK_WARNING_singular_matrix) {
+    umfpack_di_free_numeric(&m.numeric);
+    return false;
+  }
+  PANTO_CHECK(status == UMFPACK_OK, "flow: UMFPACK could not factorise the implicit operator (",
+              a.rows(), " unknowns): status ", status,
+              status == UMFPACK_ERROR_out_of_memory ? " (out of memory)" : "");
+  return true;
 }
 
 void BlockSparseLu::Solve(const double* rhs, double* x) const {
-  const Eigen::Index n = impl_->matrix.rows();
-  impl_->work = Eigen::Map<const Eigen::VectorXd>(rhs, n);
-  Eigen::Map<Eigen::VectorXd>(x, n) = impl_->lu.solve(impl_->work);
+  Impl& m = *impl_;
+  PANTO_ASSERT(m.numeric != nullptr);
+  const Eigen::SparseMatrix<double>& a = m.matrix;
+  const double* b = rhs;
+  if (rhs == x) {
+    m.rhs = Eigen::Map<const Eigen::VectorXd>(rhs, a.rows());
+    b = m.rhs.data();
+  }
+  umfpack_di_wsolve(UMFPACK_A, a.outerIndexPtr(), a.innerIndexPtr(), a.valuePtr(), x, b, m.numeric,
+                    m.control, m.info, m.int_work.data(), m.work.data());
 }
 
 }  // namespace panto::flow

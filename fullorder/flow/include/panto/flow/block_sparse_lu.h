@@ -1,5 +1,5 @@
-// A cell-centred implicit operator assembled in blocks and factorised exactly (Eigen's
-// SparseLU): a B x B block per cell and one per side of each interior face, in the pattern of
+// A cell-centred implicit operator assembled in blocks and factorised exactly (UMFPACK's
+// sparse LU): a B x B block per cell and one per side of each interior face, in the pattern of
 // the mesh's cell-face slots. LU-SGS inverts the same operator approximately, one sweep at a
 // time, which on cells thousands of times longer than they are high (wall layers at y+ ~ 1)
 // converges too slowly to be of use; the exact inverse does not care how stretched they are.
