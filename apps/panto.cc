@@ -137,8 +137,7 @@ int Run(const std::string& case_path, const std::vector<std::string>& overrides,
     const bool built_in = saved.source.find("(built in)") != std::string::npos;
     out_dir = resume_dir;
     c = LoadAndAnnounce("run", built_in ? "" : saved.source, saved.overrides, "", quiet, &out_dir);
-    PANTO_CHECK(c.text == saved.text, resume_dir, "/checkpoint.h5: the case file ", saved.source,
-                " has changed since the checkpoint was written");
+    panto::CheckCaseUnchanged(saved, c);
     if (!quiet) std::printf("resuming from t = %.6g s\n", saved.time_s);
   } else {
     c = LoadAndAnnounce("run", case_path, overrides, "", quiet, &out_dir);
@@ -270,8 +269,7 @@ int Flow(const std::string& case_path, const std::vector<std::string>& overrides
                 "--resume takes the case, overrides and directory from the checkpoint: give none");
     const panto::CheckpointCase saved = panto::ReadCheckpointCase(resume_dir);
     c = panto::flow::LoadFlowCase(saved.source, saved.overrides);
-    PANTO_CHECK(c.text == saved.text, resume_dir, "/.partial/checkpoint.h5: the case file ",
-                saved.source, " has changed since the checkpoint was written");
+    panto::CheckCaseUnchanged(saved, c);
     out_dir = resume_dir;
     if (!quiet) std::printf("resuming %s from t = %.6g s\n", resume_dir.c_str(), saved.time_s);
   } else {

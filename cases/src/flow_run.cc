@@ -232,6 +232,7 @@ void WriteFlowRunCheckpoint(const std::string& path, const FlowCase& c, const Fl
   const bool is_file = fs::is_regular_file(c.source, ec);
   h5.WriteString("/meta/case_source", is_file ? fs::absolute(c.source).string() : c.source);
   h5.WriteString("/meta/case_text", c.text);
+  h5.WriteString("/meta/case_effective", c.effective);
   h5.WriteString("/meta/case_overrides", JoinLines(c.overrides));
   h5.WriteScalar("/meta/time_s", s.solver->time());
   WriteFlowCheckpoint(h5, "/flow", s.solver->Save());

@@ -4,6 +4,7 @@
 #include <cmath>
 #include <filesystem>
 #include <limits>
+#include <map>
 #include <numbers>
 #include <optional>
 #include <span>
@@ -268,6 +269,7 @@ WindowedPassageSummary RunWindowed(const Case& c, RunModels& m, const PassageMod
   const bool is_file = fs::is_regular_file(c.source, ec);
   wo.checkpoint_meta = {{"case_source", is_file ? fs::absolute(c.source).string() : c.source},
                         {"case_text", c.text},
+                        {"case_effective", c.effective},
                         {"case_overrides", JoinLines(c.overrides)}};
   SnapshotSet snapshots;
   m.aero.windowed->ShowProgress(progress);
@@ -536,8 +538,49 @@ CheckpointCase ReadCheckpointCase(const std::string& dir) {
   c.source = ReadCheckpointMeta(path, "case_source");
   c.text = ReadCheckpointMeta(path, "case_text");
   c.overrides = SplitLines(ReadCheckpointMeta(path, "case_overrides"));
+  // Checkpoints written before the effective values were kept have only the text.
+  if (Hdf5HasDataset(path, "/meta/case_effective"))
+    c.effective = ReadCheckpointMeta(path, "case_effective");
+  c.path = path;
   c.time_s = CheckpointTime(path);
   return c;
+}
+
+namespace {
+
+// "  flow.time.dt_s      = 5e-05 s" -> {"flow.time.dt_s", "5e-05 s"}, per line of
+// KeySchema::EffectiveText.
+std::map<std::string, std::string> EffectiveValues(const std::string& text) {
+  std::map<std::string, std::string> values;
+  for (const std::string& line : SplitLines(text)) {
+    const size_t eq = line.find(" = ");
+    if (eq == std::string::npos) continue;
+    const size_t first = line.find_first_not_of(' ');
+    const size_t last = line.find_last_not_of(' ', eq);
+    values[line.substr(first, last + 1 - first)] = line.substr(eq + 3);
+  }
+  return values;
+}
+
+}  // namespace
+
+void CheckCaseUnchanged(const CheckpointCase& saved, const LoadedCaseFile& now) {
+  if (saved.effective.empty()) {
+    PANTO_CHECK(now.text == saved.text, saved.path, ": the case file ", saved.source,
+                " has changed since the checkpoint was written");
+    return;
+  }
+  // Comments and layout may change; a value may not. A key the checkpoint does not know is
+  // one panto added since, at the default the run would have had.
+  const std::map<std::string, std::string> before = EffectiveValues(saved.effective);
+  const std::map<std::string, std::string> after = EffectiveValues(now.effective);
+  for (const auto& [key, value] : before) {
+    const auto it = after.find(key);
+    if (it == after.end()) continue;
+    PANTO_CHECK(it->second == value, saved.path, ": ", key, " was ", value,
+                " when the checkpoint was written and is ", it->second, " now (", saved.source,
+                " or what it includes has changed)");
+  }
 }
 
 }  // namespace panto

@@ -1,8 +1,8 @@
 #!/usr/bin/env bash
 # `panto flow` killed (SIGKILL) part-way and resumed with --resume gives the run directory of an
 # uninterrupted run: forces.csv, steps.csv, the field snapshots and fields.pvd to the byte. A
-# finished run leaves no checkpoint; --resume without one, with a case, or after the case file
-# was edited is refused.
+# finished run leaves no checkpoint; --resume without one, with a case, or after a value in the
+# case file was changed is refused, and one after only a comment was added resumes.
 # Usage: test_flow_resume.sh PANTO
 set -u
 panto=$1
@@ -69,8 +69,16 @@ expect_refused() {
   echo "$out" | grep -qF -- "$message" || fail "$what: no '$message' in: $out"
   echo "ok: $what: $(echo "$out" | head -1)"
 }
-expect_refused "resume against an edited case" "has changed since the checkpoint was written" \
+expect_refused "resume against an edited case" \
+  "flow.freestream.velocity_mps was 30 m/s when the checkpoint was written and is 31 m/s now" \
   flow --resume "$work/cut2"
+# The same values under a comment: the run goes on as it would have.
+{ echo "# the channel, commented after its checkpoint"; cat "$work/channel.orig"; } >"$work/channel.yaml"
+"$panto" flow --resume "$work/cut2" -q >"$work/resume2.log" 2>&1 ||
+  { cat "$work/resume2.log"; fail "the resume after a comment was added failed"; }
+cmp -s "$work/whole/forces.csv" "$work/cut2/forces.csv" ||
+  fail "forces.csv of the run resumed after a comment was added differs"
+echo "ok: a comment added to the case after the checkpoint does not stop the resume"
 cp "$work/channel.orig" "$work/channel.yaml"
 expect_refused "resume a finished run" "no checkpoint.h5 there" flow --resume "$work/whole"
 expect_refused "resume with a case" "give none" flow "$work/channel.yaml" --resume "$work/whole"

@@ -77,12 +77,17 @@ void DescribeSnapshots(const Case& c, const WindowedAeroLoadModel& model, Snapsh
 // The first sample that counts for statistics and spectra (run.stats_skip_m).
 size_t FirstStatisticsSample(const Case& c, const PassageSeries& series);
 
-// The case file, its source and overrides a checkpoint was written for (for `--resume`).
+// The case file, its source and overrides a checkpoint was written for (for `--resume`), and
+// every key's effective value then (empty in a checkpoint from before they were kept).
 struct CheckpointCase {
-  std::string source, text;
+  std::string path, source, text, effective;
   std::vector<std::string> overrides;
   double time_s = 0;
 };
 CheckpointCase ReadCheckpointCase(const std::string& dir);
+// Throws panto::Error naming the first key whose effective value differs between `saved` and
+// the case as it loads `now` (the file, what it includes, the overrides). A checkpoint without
+// effective values needs the case file's text unchanged instead.
+void CheckCaseUnchanged(const CheckpointCase& saved, const LoadedCaseFile& now);
 
 }  // namespace panto
