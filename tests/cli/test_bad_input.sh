@@ -163,6 +163,8 @@ expect_bad flow_plate_first_cell "flow.mesh.flat_plate.first_cell_m = 0.1: must 
 expect_bad flow_preconditioner "flow.time.preconditioner = 'ilu': must be one of lu_sgs, sparse_lu" flow "$plate" --set flow.time.preconditioner=ilu
 expect_bad flow_factorise_every "flow.time.factorise_every = 0: must be >= 1" flow "$plate" --set flow.time.factorise_every=0
 expect_bad flow_jump_growth "flow.time.jump_growth = 0.5: must be 0 (never take an update back) or > 1" flow "$plate" --set flow.time.jump_growth=0.5
+expect_bad flow_wall_function_laminar "flow.turbulence.wall_treatment = wall_function: needs flow.turbulence.model sa or sa_neg" flow "$plate" --set flow.turbulence.model=none --set flow.turbulence.wall_treatment=wall_function
+expect_bad flow_wall_treatment "flow.turbulence.wall_treatment = 'log_law': must be one of resolved, wall_function" flow "$plate" --set flow.turbulence.wall_treatment=log_law
 square="$src/data/cases/flow_square_cylinder_re21400.yaml"
 expect_bad flow_square_cells_side "flow.mesh.square: cells_side must be even" flow "$square" --set flow.mesh.square.cells_side=15
 expect_bad flow_square_ring "flow.mesh.square: upstream_m, downstream_m and half_height_m must reach beyond" flow "$square" --set flow.mesh.square.upstream_m=0.006

@@ -118,6 +118,47 @@ TEST(SpalartAllmaras, TheNegativeBranchDrivesNuTildeBackToZero) {
               1e-11);
 }
 
+// Spalding's law is one curve through the viscous sublayer (y+ = u+) and the log layer
+// (u+ = ln(y+) / kappa + B), and SpaldingUPlus inverts Re_y = u+ y+(u+) over thirteen decades.
+TEST(SpalartAllmaras, SpaldingsLawJoinsTheSublayerAndTheLogLayer) {
+  const double sublayer = sa::SpaldingYPlus(0.5) / 0.5 - 1;
+  const double log_layer = 30.0 - (std::log(sa::SpaldingYPlus(30.0)) / sa::kKappa + 5.0);
+  std::printf(
+      "Spalding: y+/u+ - 1 at u+ = 0.5: %.2e (tolerance 1e-3); u+ - log law at u+ = 30: "
+      "%.2e (tolerance 0.01)\n",
+      sublayer, log_layer);
+  EXPECT_LT(std::abs(sublayer), 1e-3);
+  EXPECT_LT(std::abs(log_layer), 0.01);
+  double worst = 0;
+  for (double re_y = 1e-4; re_y < 1e9; re_y *= 3.7) {
+    const double u = sa::SpaldingUPlus(re_y);
+    worst = std::max(worst, std::abs(u * sa::SpaldingYPlus(u) / re_y - 1));
+  }
+  std::printf(
+      "Spalding inverted for Re_y 1e-4..1e9: worst relative residual %.2e (tolerance "
+      "1e-10)\n",
+      worst);
+  EXPECT_LT(worst, 1e-10);
+  EXPECT_EQ(sa::SpaldingUPlus(0.0), 0.0);
+}
+
+// The wall face's eddy viscosity gives Spalding's stress through the thin-layer form, and none
+// in the viscous sublayer, where the stress is the laminar mu U / y.
+TEST(SpalartAllmaras, TheWallFunctionGivesSpaldingsStress) {
+  const double rho = 1.2, mu = 1.8e-5, y = 5e-4;
+  for (double u : {1.0, 30.0, 100.0}) {
+    const sa::WallFriction wf = sa::WallFunction(rho, mu, u, y);
+    const double y_plus = y * wf.u_tau * rho / mu;
+    EXPECT_NEAR((mu + wf.mu_t) * u / y / (rho * wf.u_tau * wf.u_tau), 1.0, 1e-12) << u;
+    EXPECT_NEAR(sa::SpaldingYPlus(u / wf.u_tau), y_plus, 1e-9 * y_plus) << u;
+  }
+  const sa::WallFriction sublayer = sa::WallFunction(rho, mu, 1e-3, 1e-5);  // y+ ~ 0.03
+  EXPECT_LT(sublayer.mu_t, 1e-6 * mu);
+  const sa::WallFriction still = sa::WallFunction(rho, mu, 0.0, y);
+  EXPECT_EQ(still.u_tau, 0.0);
+  EXPECT_EQ(still.mu_t, 0.0);
+}
+
 FlowOptions Turbulent(TurbulenceModel model) {
   FlowOptions o = testing::NonDimensional(1e-3);
   o.turbulence.model = model;
@@ -283,14 +324,49 @@ TEST(SpalartAllmarasSolver, TheEddyViscosityDiffusesAShearWave) {
   EXPECT_NEAR(rate[1] / expected, 1.0, 0.05);
 }
 
+// Under the wall function the channel floor's stress is Spalding's for each first cell's
+// velocity at its centre's distance (to what the thin-layer form leaves out: the wall-parallel
+// derivative of the normal velocity in the developing layer, mu dv/dx), and each first cell's
+// nu~ is kappa u_tau d, SA's own near-wall solution (set from the evaluation before the step's
+// last mean-flow update, so to the inner iterations' tolerance, not to round-off).
+TEST(SpalartAllmarasSolver, TheWallFunctionSetsTheWallStressAndTheFirstCellsNuTilde) {
+  const Channel ch = MakeChannel();
+  FlowOptions o = ChannelOptions(TurbulenceModel::kSaNeg);
+  o.turbulence.wall_treatment = WallTreatment::kWallFunction;
+  FlowSolver s(ch.mesh, o, ch.bcs);
+  s.Initialize(Uniform(kChannelInflow));
+  for (int n = 0; n < 20; ++n) ASSERT_FALSE(s.Step(0.05).failed);
+  const double mu = o.gas.viscosity_pa_s;
+  double worst_stress = 0, worst_nt = 0, y_plus_max = 0;
+  for (const FlowSolver::FaceLoad& f : s.FaceLoads("bottom")) {
+    const State w = s.primitive().col(f.cell);
+    const double y = (ch.mesh.cell_centroid(f.cell) - f.centroid).norm();
+    const sa::WallFriction wf = sa::WallFunction(w[0], mu, std::abs(w[1]), y);
+    const double stress = f.viscous.x() / f.length;
+    worst_stress = std::max(worst_stress, std::abs(stress / (w[0] * wf.u_tau * wf.u_tau) - 1));
+    const double nt = sa::kKappa * wf.u_tau * s.wall_distance()[f.cell];
+    worst_nt = std::max(worst_nt, std::abs(s.nu_tilde()[f.cell] / nt - 1));
+    y_plus_max = std::max(y_plus_max, y * wf.u_tau * w[0] / mu);
+  }
+  std::printf(
+      "wall function on the channel floor (first cells' y+ up to %.3g): stress against "
+      "Spalding's %.2e (tolerance 1e-3), first cells' nu~ against kappa u_tau d %.2e "
+      "(tolerance 1e-2)\n",
+      y_plus_max, worst_stress, worst_nt);
+  EXPECT_LT(worst_stress, 1e-3);
+  EXPECT_LT(worst_nt, 1e-2);
+}
+
 // A checkpoint holds nu~ and its history: steps after a restore repeat those after the save
-// bit for bit (with the start of each step extrapolated in time too, which reads nu~ at t^n-1),
-// and a laminar checkpoint is refused by a turbulent solver.
+// bit for bit (with the start of each step extrapolated in time too, which reads nu~ at t^n-1,
+// there under the wall function), and a laminar checkpoint is refused by a turbulent solver.
 TEST(SpalartAllmarasSolver, ACheckpointRestoresNuTilde) {
   const Channel ch = MakeChannel();
   for (bool extrapolate : {false, true}) {
     FlowOptions o = ChannelOptions(TurbulenceModel::kSaNeg);
     o.time.extrapolate_guess = extrapolate;
+    // The wall function's stress and first-cell nu~ come from the state alone.
+    if (extrapolate) o.turbulence.wall_treatment = WallTreatment::kWallFunction;
     FlowSolver s(ch.mesh, o, ch.bcs);
     s.Initialize(Uniform(kChannelInflow));
     for (int n = 0; n < 3; ++n) ASSERT_FALSE(s.Step(0.05).failed);
@@ -326,6 +402,10 @@ TEST(SpalartAllmarasSolver, OptionsItCannotRunWithAreRefused) {
   o.turbulence.freestream_ratio = std::nan("");
   EXPECT_FALSE(o.IsValid(&error));
   EXPECT_NE(error.find("flow.turbulence.freestream_ratio"), std::string::npos) << error;
+  o = ChannelOptions(TurbulenceModel::kNone);
+  o.turbulence.wall_treatment = WallTreatment::kWallFunction;
+  EXPECT_FALSE(o.IsValid(&error));
+  EXPECT_NE(error.find("flow.turbulence.wall_treatment"), std::string::npos) << error;
 }
 
 }  // namespace

@@ -61,9 +61,13 @@ Eigen::Matrix4d FlowSolver::BoundaryJacobian(int fi) const {
     a.row(3) = vn * dp;
     if (wall && gas.viscous()) {
       const double mu = gas.Viscosity(w[3] / (w[0] * rgas));
+      // The wall function's eddy viscosity at its last evaluation, held fixed.
+      const double mu_t = wall_function_ ? wall_mu_t_[fi - mesh_.num_interior_faces()] : 0.0;
       const double g = 1.0 / (w[0] * centre_distance_[fi]);
-      a.block<2, 2>(1, 1) += mu * g * (Eigen::Matrix2d::Identity() + n * n.transpose() / 3);
-      if (bc.wall_temperature_k > 0) a(3, 3) += gamma * mu / gas.prandtl * g;
+      a.block<2, 2>(1, 1) +=
+          (mu + mu_t) * g * (Eigen::Matrix2d::Identity() + n * n.transpose() / 3);
+      if (bc.wall_temperature_k > 0)
+        a(3, 3) += gamma * (mu / gas.prandtl + mu_t / options_.turbulence.prandtl_turbulent) * g;
     }
   } else {
     const State wb = boundary_w_.col(fi - mesh_.num_interior_faces());

@@ -324,8 +324,19 @@ void FlowSolver::ComputeFluxes() {
       const Vec2 gt = corrected(temperature_gradient_[f.left], tb - ta);
       const bool heat = !(kind == BoundaryKind::kWall && bc_[f.group].wall_temperature_k <= 0);
       const double mu = gas.Viscosity(tb);
-      // nu~ = 0 on a wall, and so is the eddy viscosity; elsewhere the cell's.
-      const double mu_t = turbulent && kind != BoundaryKind::kWall ? mu_t_[f.left] : 0.0;
+      // Resolved, nu~ = 0 on a wall, and so is the eddy viscosity; elsewhere the cell's. With
+      // the wall function, the eddy viscosity that gives Spalding's stress for the velocity
+      // along the wall at the line of centres' distance (so a first cell at y+ ~ 1 has none,
+      // and the stress is the resolved one).
+      double mu_t = turbulent && kind != BoundaryKind::kWall ? mu_t_[f.left] : 0.0;
+      if (wall_function_ && kind == BoundaryKind::kWall) {
+        const Vec2 slip(a[1] - wb[1], a[2] - wb[2]);
+        const double along = (slip - slip.dot(f.normal) * f.normal).norm();
+        const sa::WallFriction wf = sa::WallFunction(wb[0], mu, along, dist);
+        mu_t = wf.mu_t;
+        wall_u_tau_[b] = wf.u_tau;
+        wall_mu_t_[b] = wf.mu_t;
+      }
       const State fv = ViscousFlux(gu, gv, gt, wb[1], wb[2], mu + mu_t,
                                    mu * cp_over_pr + mu_t * cp_over_prt, heat, f.normal);
       flux -= fv;

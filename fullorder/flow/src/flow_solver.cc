@@ -222,6 +222,16 @@ FlowSolver::FlowSolver(const Mesh& mesh, const FlowOptions& options,
     nt_gradient_.assign(nc, Vec2::Zero());
     mu_t_.assign(nc, 0.0);
     nt_nu_.assign(nc, 0.0);
+    wall_function_ = options_.turbulence.wall_treatment == WallTreatment::kWallFunction;
+    if (wall_function_) {
+      wall_u_tau_.assign(nb, 0.0);
+      wall_mu_t_.assign(nb, 0.0);
+      for (int b = 0; b < nb; ++b)
+        if (bc_[mesh_.face(mesh_.num_interior_faces() + b).group].kind == BoundaryKind::kWall)
+          wall_faces_.push_back(mesh_.num_interior_faces() + b);
+      nt_wall_sum_.assign(nc, 0.0);
+      nt_wall_count_.assign(nc, 0);
+    }
     // nu~ of the reference state: its residual's scale.
     const double t_ref = r.pressure_pa / (r.density_kg_m3 * options_.gas.gas_constant_j_per_kg_k);
     nt_scale_ =

@@ -54,14 +54,16 @@ double FlowSolver::TurbulenceResidual() {
   const int nc = mesh_.num_cells(), ni = mesh_.num_interior_faces(), nf = mesh_.num_faces();
   const double ratio = options_.turbulence.freestream_ratio;
 
-  // Boundary values: zero on a wall, the free stream's where air enters through a far-field or
-  // inflow boundary, the cell's own elsewhere (air leaving, slip and symmetry planes).
+  // Boundary values: zero on a resolved wall, the free stream's where air enters through a
+  // far-field or inflow boundary, the cell's own elsewhere (air leaving, slip and symmetry
+  // planes, and a wall under the wall function, whose first cells are set below).
+  const bool resolved_walls = !wall_function_;
   ForEachCell(nf - ni, threads_, [&](int b) {
     const Face& f = mesh_.face(ni + b);
     const BoundaryKind kind = bc_[f.group].kind;
     const bool enters =
         (kind == BoundaryKind::kFarfield || kind == BoundaryKind::kInflow) && flux_(0, ni + b) < 0;
-    nt_boundary_[b] = kind == BoundaryKind::kWall ? 0.0
+    nt_boundary_[b] = kind == BoundaryKind::kWall && resolved_walls ? 0.0
                       : enters ? ratio * KinematicViscosity(gas, boundary_w_.col(b))
                                : nt_[f.left];
   });
@@ -105,7 +107,7 @@ double FlowSolver::TurbulenceResidual() {
     } else {
       const double nb = nt_boundary_[fi - ni];
       convection = m * (m > 0 ? nt_[l] : nb);
-      if (bc_[f.group].kind == BoundaryKind::kWall) {
+      if (bc_[f.group].kind == BoundaryKind::kWall && resolved_walls) {
         const double gamma_f = sa::DiffusionCoefficient(w_(0, l), 0.5 * nt_[l], nt_nu_[l]);
         const Vec2& gl = nt_gradient_[l];
         const Vec2 g = gl + ((nb - nt_[l]) / centre_distance_[fi] - gl.dot(e)) * e;
@@ -156,6 +158,28 @@ double FlowSolver::TurbulenceResidual() {
     nt_diagonal_[c] = diagonal + inv_cfl * pseudo + bw.a0 * area * rho / bw.dt +
                       area * std::max(0.0, -s.derivative);
   });
+
+  // Under the wall function a wall's first cell holds SA's near-wall solution nu~ = kappa u_tau d
+  // (d its wall distance; the mean over its wall faces' friction velocities), a row of its own
+  // scaled by its diagonal: the log layer the cell cannot resolve is not left to its source,
+  // whose vorticity from the cell's gradient is several times u_tau / (kappa d) at y+ ~ 50.
+  if (wall_function_) {
+    for (int fi : wall_faces_) {
+      const int c = mesh_.face(fi).left;
+      nt_wall_sum_[c] += sa::kKappa * wall_u_tau_[fi - ni] * (*distance)[c];
+      ++nt_wall_count_[c];
+    }
+    for (int fi : wall_faces_) {
+      const int c = mesh_.face(fi).left;
+      if (nt_wall_count_[c] == 0) continue;  // a cell with two wall faces, done
+      const double target = nt_wall_sum_[c] / nt_wall_count_[c];
+      nt_residual_[c] = nt_diagonal_[c] * (nt_[c] - target);
+      const int slot = mesh_.cell_face_slot(c);
+      for (int k = 0; k < mesh_.cell_face_count(c); ++k) nt_off_diagonal_[slot + k] = 0.0;
+      nt_wall_sum_[c] = 0.0;
+      nt_wall_count_[c] = 0;
+    }
+  }
 
   // The norm, per unit area, in units of the reference state's rho nu~ U / L.
   const ReferenceOptions& ref = options_.reference;

@@ -13,7 +13,20 @@ const EnumNames<TurbulenceModel>& TurbulenceModelNames() {
   return names;
 }
 
+const EnumNames<WallTreatment>& WallTreatmentNames() {
+  static const EnumNames<WallTreatment> names = {{WallTreatment::kResolved, "resolved"},
+                                                 {WallTreatment::kWallFunction, "wall_function"}};
+  return names;
+}
+
 bool TurbulenceOptions::IsValid(std::string* error) const {
+  if (wall_treatment == WallTreatment::kWallFunction && !active()) {
+    if (error)
+      *error =
+          "flow.turbulence.wall_treatment = wall_function: needs flow.turbulence.model sa "
+          "or sa_neg (a laminar flow resolves its walls)";
+    return false;
+  }
   if (!(freestream_ratio > 0 && std::isfinite(freestream_ratio))) {
     if (error)
       *error = "flow.turbulence.freestream_ratio = " + FormatReal(freestream_ratio) +
@@ -34,6 +47,9 @@ void BindKeys(KeySchema& schema, TurbulenceOptions* o, const std::string& prefix
   schema.Choice(prefix + ".model", &o->model, TurbulenceModelNames(),
                 "none: laminar; sa: Spalart-Allmaras (nu~ clipped at 0); sa_neg: its negative "
                 "form (NASA TMR), robust where nu~ undershoots");
+  schema.Choice(prefix + ".wall_treatment", &o->wall_treatment, WallTreatmentNames(),
+                "resolved: nu~ = 0 on walls, first cells at y+ ~ 1; wall_function: Spalding's "
+                "law sets the wall shear and nu~ = kappa u_tau d in the first cells (y+ 1-300)");
   schema.Real(prefix + ".freestream_ratio", &o->freestream_ratio, "", Range::Positive(),
               "nu~ / nu of the air entering the domain and of the initial field (TMR: 3)");
   schema.Real(prefix + ".prandtl_turbulent", &o->prandtl_turbulent, "", Range::Positive(),
@@ -114,6 +130,51 @@ double DiffusionCoefficient(double rho, double nu_tilde, double nu) {
   const double chi3 = std::pow(nu_tilde / nu, 3);
   const double fn = (kCn1 + chi3) / (kCn1 - chi3);
   return rho * (nu + nu_tilde * fn) / kSigma;
+}
+
+namespace {
+constexpr double kSpaldingB = 5.0;
+}
+
+double SpaldingYPlus(double u_plus) {
+  const double k = kKappa * u_plus;
+  return u_plus +
+         std::exp(-kKappa * kSpaldingB) * (std::exp(k) - 1.0 - k - k * k / 2.0 - k * k * k / 6.0);
+}
+
+double SpaldingUPlus(double re_y) {
+  if (!(re_y > 0)) return 0.0;
+  // Newton on f(u+) = ln(u+ y+(u+) / Re_y), nearly linear in the log layer where u+ y+ grows
+  // as an exponential, inside a bracket: f < 0 at 0, and f >= 0 at sqrt(Re_y) (y+ >= u+) and at
+  // u+ = 200 (y+ ~ 1e35, beyond any flow). A step that leaves the bracket bisects it.
+  const double e = std::exp(-kKappa * kSpaldingB);
+  double lo = 0, hi = std::min(std::sqrt(re_y), 200.0), u = hi;
+  for (int i = 0; i < 200; ++i) {
+    const double k = kKappa * u;
+    const double ek = std::exp(k);
+    const double y = u + e * (ek - 1.0 - k - k * k / 2.0 - k * k * k / 6.0);
+    const double dy = 1.0 + e * kKappa * (ek - 1.0 - k - k * k / 2.0);
+    const double f = std::log(u * y / re_y);
+    if (f > 0)
+      hi = u;
+    else
+      lo = u;
+    if (f == 0) break;
+    double next = u - f / (1.0 / u + dy / y);
+    if (!(next > lo && next < hi)) next = 0.5 * (lo + hi);
+    const bool done = std::abs(next - u) <= 1e-14 * u;
+    u = next;
+    if (done) break;
+  }
+  return u;
+}
+
+WallFriction WallFunction(double rho, double mu, double u, double y) {
+  const double re_y = rho * u * y / mu;
+  if (!(re_y > 0)) return {};
+  const double u_plus = SpaldingUPlus(re_y);
+  // tau = rho U^2 / u+^2 = (mu + mu_t) U / y.
+  return {u / u_plus, std::max(0.0, mu * (re_y / (u_plus * u_plus) - 1.0))};
 }
 
 }  // namespace sa

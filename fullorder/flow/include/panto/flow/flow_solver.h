@@ -381,6 +381,14 @@ class FlowSolver {
   std::vector<double> nt_nu_;  // kinematic viscosity per cell (m^2/s), set with the eddy viscosity
   double nt_scale_ = 1;        // nu~ of the reference state (its residual's scale)
   double nt_reference_norm_ = 0;  // an extrapolated step's: nu~'s residual at the last state
+  // flow.turbulence.wall_treatment: wall_function. Per boundary face, from the last evaluation:
+  // Spalding's friction velocity and the eddy viscosity that gives its stress (walls only);
+  // the wall faces; per cell, nu~'s first-cell value summed over its wall faces and their count.
+  bool wall_function_ = false;
+  std::vector<double> wall_u_tau_, wall_mu_t_;
+  std::vector<int> wall_faces_;
+  std::vector<double> nt_wall_sum_;
+  std::vector<int> nt_wall_count_;
 };
 
 // The largest deviation of the solver's conservative state from `u_inf` (conservative), each

@@ -24,8 +24,16 @@ namespace panto::flow {
 enum class TurbulenceModel { kNone, kSa, kSaNeg };
 const EnumNames<TurbulenceModel>& TurbulenceModelNames();
 
+// How the closure meets a wall: `resolved`, nu~ = 0 on the wall and wall layers down to y+ ~ 1;
+// `wall_function`, Spalding's law of the wall sets the wall's shear stress from the first
+// cell's velocity and nu~ in the first cells to kappa u_tau d, SA's own near-wall solution, so
+// first cells at y+ 30-300 do (docs/design_notes.md, "Wall functions").
+enum class WallTreatment { kResolved, kWallFunction };
+const EnumNames<WallTreatment>& WallTreatmentNames();
+
 struct TurbulenceOptions {
   TurbulenceModel model = TurbulenceModel::kNone;
+  WallTreatment wall_treatment = WallTreatment::kResolved;
   // nu~ of the air entering through far-field and inflow boundaries and of the initial field,
   // as a multiple of the local kinematic viscosity: TMR's 3 (eddy viscosity ratio 0.2105).
   double freestream_ratio = 3.0;   // > 0
@@ -66,6 +74,22 @@ Source Sources(double rho, double nu_tilde, double nu, double omega, double d);
 // zero fn keeps 1 + chi fn positive (its least is 0.009, near chi = -1.4), where the plain
 // mu + rho nu~ would turn negative at chi = -1 and make the equation ill posed.
 double DiffusionCoefficient(double rho, double nu_tilde, double nu);
+
+// Spalding's law of the wall (kappa 0.41, B 5.0): y+ as a function of u+, one formula through
+// the viscous sublayer (y+ = u+), the buffer layer and the log layer.
+double SpaldingYPlus(double u_plus);
+// u+ = U / u_tau for a velocity U parallel to the wall at distance y with kinematic viscosity
+// nu, from Re_y = U y / nu = u+ y+(u+): the root of a convex increasing function, by Newton from
+// above (u+ <= sqrt(Re_y)). 0 for Re_y = 0.
+double SpaldingUPlus(double re_y);
+// Spalding's law at a wall face, for a velocity U (m/s) parallel to the wall at distance y (m):
+// the friction velocity, and the eddy viscosity that makes the thin-layer stress
+// (mu + mu_t) U / y equal rho u_tau^2 (0 where the first cell is in the viscous sublayer).
+struct WallFriction {
+  double u_tau = 0;  // m/s
+  double mu_t = 0;   // Pa s
+};
+WallFriction WallFunction(double rho, double mu, double u, double y);
 
 }  // namespace sa
 }  // namespace panto::flow
