@@ -92,8 +92,14 @@ PositiveTerms PositiveBranch(double nu_tilde, double nu, double omega, double d)
   const double s_tilde = ModifiedVorticity(nu_tilde, nu, omega, d);
   double r = 10.0;
   if (s_tilde > 0) r = std::min(nu_tilde / (s_tilde * kKappa * kKappa * d * d), 10.0);
-  const double g = r + kCw2 * (std::pow(r, 6) - r);
-  const double fw = g * std::pow((1.0 + kCw3Pow6) / (std::pow(g, 6) + kCw3Pow6), 1.0 / 6.0);
+  // Sixth powers multiplied out and the sixth root as a cube root of a square root: pow was an
+  // eighth of the wall-function panhead's step, for two of these per cell and evaluation.
+  auto sixth = [](double x) {
+    const double x3 = x * x * x;
+    return x3 * x3;
+  };
+  const double g = r + kCw2 * (sixth(r) - r);
+  const double fw = g * std::cbrt(std::sqrt((1.0 + kCw3Pow6) / (sixth(g) + kCw3Pow6)));
   const double p = kCb1 * (1.0 - ft2) * s_tilde;                               // P / nu~
   const double dcoef = (kCw1 * fw - kCb1 / (kKappa * kKappa) * ft2) * inv_d2;  // D / nu~^2
   return {p * nu_tilde, dcoef * nu_tilde * nu_tilde};
@@ -127,7 +133,7 @@ Source Sources(double rho, double nu_tilde, double nu, double omega, double d) {
 
 double DiffusionCoefficient(double rho, double nu_tilde, double nu) {
   if (nu_tilde >= 0) return rho * (nu + nu_tilde) / kSigma;
-  const double chi3 = std::pow(nu_tilde / nu, 3);
+  const double chi = nu_tilde / nu, chi3 = chi * chi * chi;
   const double fn = (kCn1 + chi3) / (kCn1 - chi3);
   return rho * (nu + nu_tilde * fn) / kSigma;
 }
