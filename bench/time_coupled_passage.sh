@@ -3,12 +3,16 @@
 # tunnel case at 360 km/h on the default panhead mesh (7118 cells, flow step 5e-5 s, windows of
 # 1e-4 s, tight IQN-ILS coupling). Target: the 800 m passage in under 40 minutes.
 #
-# Usage: bash bench/time_coupled_passage.sh [DISTANCE_M [CASE]]
+# Usage: bash bench/time_coupled_passage.sh [DISTANCE_M [CASE [--set KEY=VALUE]...]]
 #   DISTANCE_M  length of line run (default 800, the whole passage; a shorter run gives the
 #               rate, and the projection to 800 m is printed). Below the train's length (76 m)
 #               the tunnel passage is not defined, so a short run meets the open air instead
 #               (run.inflow=open_air): the same flow, mesh and coupling, at the same cost.
 #   CASE        default data/cases/coupled_tunnel_360.yaml
+#   --set       passed to panto run, for example SA with the wall function:
+#               --set "coupling.flow_overrides=[flow.turbulence.model=sa_neg,
+#               flow.turbulence.wall_treatment=wall_function, flow.mesh.panhead.layers=8,
+#               flow.mesh.panhead.layer_growth=1.25]"
 set -eu
 here=$(cd "$(dirname "$0")/.." && pwd)
 distance=${1:-800}
@@ -24,7 +28,7 @@ if python3 -c "import sys; sys.exit(0 if float('$distance') < 76 else 1)"; then
 fi
 start=$(date +%s.%N)
 "$panto" run "$case_file" --quiet --out "$out/run" --set run.distance_m="$distance" \
-  --set run.stats_skip_m=0 --set output.figures=false "${extra[@]}" >"$out/log" 2>&1 ||
+  --set run.stats_skip_m=0 --set output.figures=false "${extra[@]}" "${@:3}" >"$out/log" 2>&1 ||
   { cat "$out/log"; exit 1; }
 end=$(date +%s.%N)
 python3 - "$out/run/summary.json" "$start" "$end" "$distance" <<'PY'
