@@ -21,7 +21,8 @@ namespace panto::flow {
 namespace {
 
 // A random block operator in the mesh's pattern, solved by the factorisation and by a dense LU
-// of the same matrix: the assembly puts every block where it belongs.
+// of the same matrix: the assembly puts every block where it belongs; new values are
+// factorised afresh, and a singular matrix is reported by Factorize.
 TEST(BlockSparseLu, SolvesLikeADenseFactorisation) {
   MeshData data = testing::Rectangle(1.0, 1.0, 5, 4, false);
   testing::SplitHalfTheQuads(data);
@@ -64,6 +65,24 @@ TEST(BlockSparseLu, SolvesLikeADenseFactorisation) {
   // In place, as nu~'s solve uses it.
   lu.Solve(rhs.data(), rhs.data());
   EXPECT_EQ((rhs - x).norm(), 0.0);
+  // New values in the same pattern are factorised afresh (the analysis is kept).
+  for (int c = 0; c < mesh.num_cells(); ++c) {
+    lu.Diagonal(c, 0, 0) *= 2;
+    dense(b * c, b * c) *= 2;
+  }
+  ASSERT_TRUE(lu.Factorize());
+  lu.Solve(expected.data(), x.data());
+  const Eigen::VectorXd again = dense.partialPivLu().solve(expected);
+  EXPECT_LT((x - again).norm() / again.norm(), 1e-12);
+  // A singular matrix (one cell's rows all zero) is reported, not thrown.
+  for (int i = 0; i < b; ++i)
+    for (int j = 0; j < b; ++j) lu.Diagonal(0, i, j) = 0;
+  const int* faces = mesh.cell_faces_begin(0);
+  for (int k = 0; k < mesh.cell_face_count(0); ++k)
+    if (!mesh.face(faces[k]).boundary())
+      for (int i = 0; i < b; ++i)
+        for (int j = 0; j < b; ++j) lu.OffDiagonal(mesh.cell_face_slot(0) + k, i, j) = 0;
+  EXPECT_FALSE(lu.Factorize());
 }
 
 // The laminar flat plate (M 0.2, Re 5e6 per metre) on 720 cells whose first layer is 2 um high
