@@ -230,9 +230,13 @@ void WriteFlowRunCheckpoint(const std::string& path, const FlowCase& c, const Fl
   // The case file by its absolute path: --resume may run from another working directory.
   std::error_code ec;
   const bool is_file = fs::is_regular_file(c.source, ec);
-  h5.WriteString("/meta/case_source", is_file ? fs::absolute(c.source).string() : c.source);
+  const std::string source = is_file ? fs::absolute(c.source).string() : c.source;
+  h5.WriteString("/meta/case_source", source);
   h5.WriteString("/meta/case_text", c.text);
-  h5.WriteString("/meta/case_effective", c.effective);
+  // The effective values as --resume loads them, from the absolute path: a path-valued key
+  // then reads the same wherever the run was started.
+  h5.WriteString("/meta/case_effective",
+                 is_file ? LoadFlowCase(source, c.overrides).effective : c.effective);
   h5.WriteString("/meta/case_overrides", JoinLines(c.overrides));
   h5.WriteScalar("/meta/time_s", s.solver->time());
   WriteFlowCheckpoint(h5, "/flow", s.solver->Save());
