@@ -157,9 +157,8 @@ double SpaldingUPlus(double re_y) {
   double lo = 0, hi = std::min(std::sqrt(re_y), 200.0), u = hi;
   for (int i = 0; i < 200; ++i) {
     const double k = kKappa * u;
-    const double ek = std::exp(k);
-    const double y = u + e * (ek - 1.0 - k - k * k / 2.0 - k * k * k / 6.0);
-    const double dy = 1.0 + e * kKappa * (ek - 1.0 - k - k * k / 2.0);
+    const double y = SpaldingYPlus(u);
+    const double dy = 1.0 + e * kKappa * (std::exp(k) - 1.0 - k - k * k / 2.0);  // dy+/du+
     const double f = std::log(u * y / re_y);
     if (f > 0)
       hi = u;
