@@ -1,7 +1,9 @@
 #!/usr/bin/env bash
 # Whole-run timing of the full-order coupled passage (aero_model: cfd) on 2 cores: the paper's
-# tunnel case at 360 km/h on the default panhead mesh (7118 cells, flow step 5e-5 s, windows of
-# 1e-4 s, tight IQN-ILS coupling). Target: the 800 m passage in under 40 minutes.
+# tunnel case at 360 km/h, its flow Spalart-Allmaras with Spalding's wall function on 8 wall
+# layers (7606 cells, flow step 5e-5 s, windows of 1e-4 s, tight IQN-ILS coupling). Target
+# (issue 28): the 800 m passage in under 60 minutes. The laminar section of the earlier
+# timings (7118 cells): --set coupling.flow_case=flow_panhead_tunnel_360.yaml
 #
 # Usage: bash bench/time_coupled_passage.sh [DISTANCE_M [CASE [--set KEY=VALUE]...]]
 #   DISTANCE_M  length of line run (default 800, the whole passage; a shorter run gives the
@@ -9,10 +11,7 @@
 #               the tunnel passage is not defined, so a short run meets the open air instead
 #               (run.inflow=open_air): the same flow, mesh and coupling, at the same cost.
 #   CASE        default data/cases/coupled_tunnel_360.yaml
-#   --set       passed to panto run, for example SA with the wall function:
-#               --set "coupling.flow_overrides=[flow.turbulence.model=sa_neg,
-#               flow.turbulence.wall_treatment=wall_function, flow.mesh.panhead.layers=8,
-#               flow.mesh.panhead.layer_growth=1.25]"
+#   --set       passed to panto run, for example the laminar section above
 set -eu
 here=$(cd "$(dirname "$0")/.." && pwd)
 distance=${1:-800}
@@ -46,5 +45,5 @@ print(f"wall {wall:.1f} s (passage {s['wall_time_s']:.1f} s after setup), {k['wi
 warmup = k["warmup_wall_s"]
 per_m = (s["wall_time_s"] - warmup) / distance
 print(f"warm-up {warmup:.1f} s, then {1e3 * (s['wall_time_s'] - warmup) / k['windows']:.1f} ms per window")
-print(f"projected 800 m passage: {(warmup + per_m * 800) / 60:.1f} min (target 40 min)")
+print(f"projected 800 m passage: {(warmup + per_m * 800) / 60:.1f} min (target 60 min)")
 PY

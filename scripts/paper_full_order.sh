@@ -11,6 +11,10 @@
 #   ONLY=REGEX  run only the cases whose name matches (the report takes every finished one)
 #   JOBS=2      two coupled runs at a time, each pinned to its own core with one flow thread
 #               (JOBS=1, the default: one at a time on every core).
+#   FLOW=laminar  the laminar section (flow_panhead_{open,tunnel}_360.yaml) in place of the
+#               cases' Spalart-Allmaras with the wall function: the earlier rows of
+#               docs/paper_comparison.md (FLOW=sa_wall_function, the default: the cases as
+#               they are).
 # A full-order run takes hours (bench/time_coupled_passage.sh times one). A case
 # whose OUT/NAME/summary.json says success is not run again; one with a checkpoint is resumed
 # (panto run --resume), so a killed script continues where it stopped.
@@ -19,10 +23,24 @@ here=$(cd "$(dirname "$0")/.." && pwd)
 out=${1:-$here/out/full_order}
 only=${ONLY:-.}
 jobs=${JOBS:-1}
+flow=${FLOW:-sa_wall_function}
 panto=$here/build/apps/panto
 cases=$here/data/cases
 [ -x "$panto" ] || { echo "build first: bash scripts/build.sh" >&2; exit 1; }
 [ "$jobs" = 1 ] || [ "$jobs" = 2 ] || { echo "JOBS=$jobs: must be 1 or 2" >&2; exit 1; }
+case $flow in
+  sa_wall_function) ;;
+  laminar) ;;
+  *) echo "FLOW=$flow: must be sa_wall_function or laminar" >&2; exit 1 ;;
+esac
+# The extra arguments of a coupled case's run: the laminar section replaces the case's flow.
+flow_args() {
+  [ "$flow" = laminar ] || return 0
+  case $1 in
+    coupled_open_360) echo "--set coupling.flow_case=flow_panhead_open_360.yaml" ;;
+    *) echo "--set coupling.flow_case=flow_panhead_tunnel_360.yaml" ;;
+  esac
+}
 mkdir -p "$out"
 
 finished() { grep -q '"status": *"success"' "$1/summary.json" 2>/dev/null; }
@@ -63,7 +81,10 @@ for name in known_loads_360 no_wind_360; do [[ $name =~ $only ]] && matches=$((m
 
 status=0
 if [ "$jobs" = 1 ]; then
-  for name in "${selected[@]}"; do run_case "$name" "" "$cases/$name.yaml" || status=1; done
+  for name in "${selected[@]}"; do
+    # shellcheck disable=SC2046  # flow_args gives whole words
+    run_case "$name" "" "$cases/$name.yaml" $(flow_args "$name") || status=1
+  done
 else
   # Two queues, one per core.
   for core in 0 1; do
@@ -71,7 +92,8 @@ else
       export OMP_WAIT_POLICY=passive  # the other core's run is not this one's to spin for
       s=0
       for ((i = core; i < ${#selected[@]}; i += 2)); do
-        run_case "${selected[i]}" "$core" "$cases/${selected[i]}.yaml" || s=1
+        # shellcheck disable=SC2046  # flow_args gives whole words
+        run_case "${selected[i]}" "$core" "$cases/${selected[i]}.yaml" $(flow_args "${selected[i]}") || s=1
       done
       exit $s
     ) &

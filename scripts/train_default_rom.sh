@@ -31,12 +31,15 @@ run_one() {
 }
 finished() { [ -f "$1/summary.json" ] && grep -q '"status": "success"' "$1/summary.json"; }
 # The coupled passage (run A of docs/rom.md; run B, its twin with a 0.03 s flow warm-up, is the
-# open-air check: COUPLED_B=1 runs it too).
+# open-air check: COUPLED_B=1 runs it too). On the laminar section, as the forced campaign's
+# flow (data/campaign/excite_open.yaml) and the shipped surrogate are; the coupled cases' own
+# flow is now Spalart-Allmaras with the wall function.
 coupled() {  # name, warm-up (s)
   local dir="$out/$1"
   if finished "$dir"; then echo "$1: kept ($dir)"; return 0; fi
   "$panto" run data/cases/coupled_open_360.yaml -q --out "$dir" --set run.distance_m=200 \
     --set run.stats_skip_m=80 --set coupling.warmup_s="$2" --set run.name="$1" \
+    --set coupling.flow_case=flow_panhead_open_360.yaml \
     --set "coupling.flow_overrides=[flow.time.threads=1]" > "$dir.log" 2>&1
   echo "$1: $(head -1 "$dir.log")"
 }

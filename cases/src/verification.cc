@@ -381,8 +381,17 @@ std::string CoupledVerificationCase() {
   static const std::string path = [] {
     const fs::path dir = fs::temp_directory_path() / "panto_verify_cases";
     fs::create_directories(dir);
-    for (const char* name : {"coupled_open_360.yaml", "flow_panhead_open_360.yaml"})
-      WriteTextFileAtomic((dir / name).string(), ReadDataFile(std::string("cases/") + name));
+    // The coupled case with the laminar section: the checks run it at 20 m/s with a viscosity
+    // 1700 times the air's (LowSpeedFlowOverrides), a laminar flow, and they check the coupling,
+    // not a closure.
+    std::string coupled = ReadDataFile("cases/coupled_open_360.yaml");
+    const std::string closure = "flow_case: flow_panhead_open_360_sa_wall_function.yaml";
+    const std::size_t at = coupled.find(closure);
+    PANTO_CHECK(at != std::string::npos, "cases/coupled_open_360.yaml: no '", closure, "'");
+    coupled.replace(at, closure.size(), "flow_case: flow_panhead_open_360.yaml");
+    WriteTextFileAtomic((dir / "coupled_open_360.yaml").string(), coupled);
+    WriteTextFileAtomic((dir / "flow_panhead_open_360.yaml").string(),
+                        ReadDataFile("cases/flow_panhead_open_360.yaml"));
     return (dir / "coupled_open_360.yaml").string();
   }();
   return path;

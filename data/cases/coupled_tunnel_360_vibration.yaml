@@ -6,8 +6,8 @@
 # Expected key output: summary.json's coupling block (windows, iterations per window, none at
 # the cap), the lift on strip+support and bracket from the flow as the pantograph passes the
 # portals, the contact force statistics; snapshots.h5 for the reduced models. The 800 m of
-# coupled_tunnel_360.yaml took 35 min on two cores (docs/verification.md, "Speed"), which
-# also says how the 2D section's lift compares with the paper's.
+# coupled_tunnel_360.yaml took 71 min on two cores (35 min on the laminar section;
+# docs/verification.md, "Speed"); docs/paper_comparison.md sets the passages beside the paper.
 run:
   speed_mps: 100.0
   distance_m: 800.0
@@ -19,7 +19,7 @@ pantograph:
   include: dsa380
   # The paper's pantograph, not the published DSA380 set's 70 N: with no wind the lumped
   # chain's mean contact force is its static uplift, and the paper's "no wind loads" mean is
-  # 162.42 N (Table 1). With 70 N the 2D section's net downforce (about -90 N at 360 km/h)
+  # 162.42 N (Table 1). With 70 N the laminar 2D section's net downforce (about -90 N at 360 km/h)
   # would exceed the uplift and pull the pantograph off the wire.
   static_uplift_n: 162.42
 catenary:
@@ -38,6 +38,9 @@ coupling:
   tolerance: 0.001
   max_iterations: 8
   acceleration: iqn_ils
-  flow_case: flow_panhead_tunnel_360.yaml   # its inflow is replaced by this run's
+  # SA-neg with Spalding's wall function (8 wall layers from 0.5 mm first cells); its inflow is
+  # replaced by this run's. The laminar section of the earlier rows of docs/paper_comparison.md:
+  # --set coupling.flow_case=flow_panhead_tunnel_360.yaml
+  flow_case: flow_panhead_tunnel_360_sa_wall_function.yaml
   warmup_s: 0.02
   checkpoint_every: 1000          # windows: every 0.1 s

@@ -13,6 +13,8 @@
 #include "panto/core/error.h"
 #include "panto/core/io.h"
 #include "panto/core/snapshots.h"
+#include "panto/flow/cfd_aero.h"
+#include "panto/flow/flow_case.h"
 
 namespace fs = std::filesystem;
 
@@ -207,6 +209,26 @@ TEST(CoupledPassage, BadInputIsRefusedNamingTheKey) {
   expect_error({"coupling.tolerance=2"}, "coupling.tolerance");
   expect_error({"coupling.acceleration=newton"}, "coupling.acceleration");
   expect_error({"coupling.flow_overrides=[flow.time.scheme=rk3]"}, "bdf2_dual_time");
+}
+
+TEST(CoupledPassage, TheShippedCoupledCasesRunSpalartAllmarasWithTheWallFunction) {
+  // The full order's default (issue 28): SA-neg with Spalding's wall function on 8 wall layers
+  // growing by 1.25 from 0.5 mm; the verification's coupled case keeps the laminar section.
+  for (const char* name : {"coupled_open_360", "coupled_tunnel_360", "coupled_tunnel_360_vibration",
+                           "coupled_tunnel_420", "coupled_tunnel_420_vibration"}) {
+    const Case c = LoadCase(std::string(PANTO_SOURCE_DIR) + "/data/cases/" + name + ".yaml", {});
+    const auto& cfd = dynamic_cast<const flow::CfdOptions&>(c.options.aero_models.at("cfd"));
+    const flow::FlowCaseOptions f = flow::LoadFlowCase(cfd.flow_case, cfd.flow_overrides).options;
+    EXPECT_EQ(f.flow.turbulence.model, flow::TurbulenceModel::kSaNeg) << name;
+    EXPECT_EQ(f.flow.turbulence.wall_treatment, flow::WallTreatment::kWallFunction) << name;
+    EXPECT_EQ(f.mesh.panhead.layers, 8) << name;
+    EXPECT_EQ(f.mesh.panhead.layer_growth, 1.25) << name;
+  }
+  const Case verification = LoadCase(CoupledCasePath(), {});
+  const auto& cfd =
+      dynamic_cast<const flow::CfdOptions&>(verification.options.aero_models.at("cfd"));
+  EXPECT_EQ(flow::LoadFlowCase(cfd.flow_case, {}).options.flow.turbulence.model,
+            flow::TurbulenceModel::kNone);
 }
 
 }  // namespace

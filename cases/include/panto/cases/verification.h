@@ -48,8 +48,9 @@ double TwoMassChainError(CouplingMode mode, int windows, double* mean_iterations
 // iteration (for the accelerators' checks).
 Eigen::MatrixXd DivergentMatrix(int n);
 
-// The built-in coupled case coupled_open_360.yaml, written with its flow case to a scratch
-// folder (so that the checks and tests run from any directory); its path.
+// The built-in coupled case coupled_open_360.yaml with the laminar section
+// (flow_panhead_open_360.yaml) as its flow case, both written to a scratch folder (so that the
+// checks and tests run from any directory); its path.
 std::string CoupledVerificationCase();
 // Overrides that make it the low-speed coupled panhead on a coarse mesh (20 m/s, constant
 // viscosity, Re about 40 on the strip's height) over `distance_m`, with windows and flow

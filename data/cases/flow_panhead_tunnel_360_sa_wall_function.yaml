@@ -1,0 +1,54 @@
+# The panhead entering the paper's tunnel at 360 km/h, bodies fixed, with the Spalart-Allmaras
+# closure (SA-neg) and Spalding's wall function: flow_panhead_tunnel_360.yaml (the laminar
+# section fed by the 1D train-tunnel flow; its comments say how the inflow, outflow and top
+# follow the tunnel) on the mesh of flow_panhead_open_360_sa_wall_function.yaml, 8 wall layers
+# growing by 1.25 from first cells of 0.5 mm. The coupled tunnel cases' flow.
+#
+#   panto flow data/cases/flow_panhead_tunnel_360_sa_wall_function.yaml --out out/panhead_tunnel_wf
+panhead:
+  include: panhead_default
+flow:
+  mesh:
+    source: panhead
+    panhead:
+      layers: 8
+      layer_growth: 1.25
+  gas:
+    viscosity_law: sutherland
+  turbulence:
+    model: sa_neg
+    wall_treatment: wall_function
+    freestream_ratio: 3
+  freestream:                     # reference scales only: the states come from the tunnel
+    velocity_mps: 100.0
+    pressure_pa: 101325
+    temperature_k: 288.15
+  inflow:
+    source: tunnel
+    tunnel_case: paper_tunnel_360.yaml
+    time_offset_s: 1.55
+  boundary:
+    inflow: [inlet]
+    inflow_imposes: density
+    outflow: [outlet]
+    farfield: [top]
+    slip: [roof]
+    wall: [strip_front, strip_rear, bracket]
+    relaxation_per_s: 200        # as in flow_panhead_tunnel_360.yaml
+  numerics:
+    second_order: true
+    limiter: venkatakrishnan
+  time:
+    scheme: bdf2_dual_time
+    dt_s: 5.0e-5
+    end_time_s: 0.15
+    inner_solver: newton_krylov
+    krylov_dimension: 8
+    max_inner: 2
+    inner_tolerance: 0.05
+    extrapolate_guess: true
+  output:
+    force_groups: [strip_front, strip_rear, bracket]
+    reference_length_m: 0.05
+    statistics_start_s: 0.08      # inside the tunnel, after the jump has swept the domain
+    fields_every_s: 0.025
