@@ -44,7 +44,12 @@ flow:
     end_time_s: 0.15
     inner_solver: newton_krylov
     krylov_dimension: 8
-    max_inner: 2
+    # Three Newton steps at most, not the open-air case's two: in the tunnel's 110-118 m/s a
+    # fifth of the coupled passage's steps ended at two before the residual fell to 0.05, and
+    # their inexact loads cost coupling iterations. Over 80 m inside the tunnel (0.8 s, one
+    # thread) three took 1.07 iterations a window against 1.32, 4.6 % of the steps at the cap
+    # against 19 %, and 11.5 % fewer residual evaluations (docs/verification.md, "Speed").
+    max_inner: 3
     inner_tolerance: 0.05
     extrapolate_guess: true
   output:
