@@ -14,7 +14,7 @@
 #   FLOW=laminar  the laminar section (flow_panhead_{open,tunnel}_360.yaml) in place of the
 #               cases' Spalart-Allmaras with the wall function: the earlier rows of
 #               docs/paper_comparison.md (FLOW=sa_wall_function, the default: the cases as
-#               they are).
+#               they are). Give each its own OUT: a run there is kept or resumed as it began.
 # A full-order run takes hours (bench/time_coupled_passage.sh times one). A case
 # whose OUT/NAME/summary.json says success is not run again; one with a checkpoint is resumed
 # (panto run --resume), so a killed script continues where it stopped.

@@ -18,8 +18,8 @@ pantograph:
   include: dsa380
   # The paper's pantograph, not the published DSA380 set's 70 N: with no wind the lumped
   # chain's mean contact force is its static uplift, and the paper's "no wind loads" mean is
-  # 162.42 N (Table 1). With 70 N the laminar 2D section's net downforce (about -90 N at 360 km/h)
-  # would exceed the uplift and pull the pantograph off the wire.
+  # 162.42 N (Table 1). With 70 N the laminar 2D section's net downforce (about -90 N at
+  # 360 km/h) would exceed the uplift and pull the pantograph off the wire.
   static_uplift_n: 162.42
 catenary:
   include: paper_eq2
