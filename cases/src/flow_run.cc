@@ -43,21 +43,15 @@ struct FlowSetup {
   std::vector<Vec2> probes;
   std::vector<int> probe_cells;
   Vec2 drag_dir, lift_dir;
-  double q_ref = 0;  // dynamic pressure times reference length: coefficients per unit span
-  // What the checkpoints record for --resume, made once as the run starts: the case file by
-  // its absolute path (--resume may run from another working directory) and the effective
-  // values as the case loads from it, so a path-valued key reads the same wherever the run
-  // was started.
-  std::string case_source, case_effective;
+  double q_ref = 0;     // dynamic pressure times reference length: coefficients per unit span
+  ResumeRecord resume;  // what the checkpoints record for --resume, made once as the run starts
 };
 
 FlowSetup SetUp(const FlowCase& c, const TunnelFlow* tunnel) {
   const FlowCaseOptions& o = c.options;
   FlowSetup s;
-  std::error_code ec;
-  const bool is_file = fs::is_regular_file(c.source, ec);
-  s.case_source = is_file ? fs::absolute(c.source).string() : c.source;
-  s.case_effective = is_file ? LoadFlowCase(s.case_source, c.overrides).effective : c.effective;
+  s.resume = RecordForResume(
+      c, [&](const std::string& path) { return LoadFlowCase(path, c.overrides).effective; });
   std::vector<PeriodicPair> periodic;
   for (size_t k = 0; k + 1 < o.boundary.periodic.size(); k += 2)
     periodic.push_back({o.boundary.periodic[k], o.boundary.periodic[k + 1]});
@@ -236,9 +230,9 @@ void WriteFlowRunCheckpoint(const std::string& path, const FlowCase& c, const Fl
                             FlowRecord& record, StepLog& log, const SnapshotLog& snapshots,
                             double wall_s) {
   Hdf5Writer h5(path);
-  h5.WriteString("/meta/case_source", s.case_source);
+  h5.WriteString("/meta/case_source", s.resume.source);
   h5.WriteString("/meta/case_text", c.text);
-  h5.WriteString("/meta/case_effective", s.case_effective);
+  h5.WriteString("/meta/case_effective", s.resume.effective);
   h5.WriteString("/meta/case_overrides", JoinLines(c.overrides));
   h5.WriteScalar("/meta/time_s", s.solver->time());
   WriteFlowCheckpoint(h5, "/flow", s.solver->Save());

@@ -264,16 +264,11 @@ WindowedPassageSummary RunWindowed(const Case& c, RunModels& m, const PassageMod
   wo.checkpoint_path = out_dir.empty() ? "" : (fs::path(out_dir) / kCheckpointFile).string();
   wo.resume = resume;
   wo.progress = progress;
-  // The case file by its absolute path: --resume may run from another working directory.
-  std::error_code ec;
-  const bool is_file = fs::is_regular_file(c.source, ec);
-  const std::string source = is_file ? fs::absolute(c.source).string() : c.source;
-  // The effective values as --resume loads them, from the absolute path: a path-valued key
-  // (coupling.flow_case) then reads the same wherever the run was started.
-  const std::string effective = is_file ? LoadCase(source, c.overrides).effective : c.effective;
-  wo.checkpoint_meta = {{"case_source", source},
+  const ResumeRecord record = RecordForResume(
+      c, [&](const std::string& path) { return LoadCase(path, c.overrides).effective; });
+  wo.checkpoint_meta = {{"case_source", record.source},
                         {"case_text", c.text},
-                        {"case_effective", effective},
+                        {"case_effective", record.effective},
                         {"case_overrides", JoinLines(c.overrides)}};
   SnapshotSet snapshots;
   m.aero.windowed->ShowProgress(progress);

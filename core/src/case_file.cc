@@ -193,4 +193,12 @@ void CaseFile::ApplyTo(const KeySchema& schema) const {
 
 std::string CurrentDirectory() { return std::filesystem::current_path().string(); }
 
+ResumeRecord RecordForResume(const LoadedCaseFile& c,
+                             const std::function<std::string(const std::string&)>& effective_at) {
+  std::error_code ec;
+  if (!fs::is_regular_file(c.source, ec)) return {c.source, c.effective};
+  const std::string source = fs::absolute(c.source).string();
+  return {source, effective_at(source)};
+}
+
 }  // namespace panto

@@ -8,6 +8,7 @@
 #pragma once
 
 #include <cstdint>
+#include <functional>
 #include <string>
 #include <vector>
 
@@ -62,6 +63,16 @@ struct LoadedCaseFile {
   std::string name, source, text, effective;
   std::vector<std::string> overrides;
 };
+
+// What a checkpoint records of the case `c` for --resume: its file by the absolute path
+// (--resume may run from another working directory) and the effective values as the case loads
+// from that path (`effective_at(path)`), so that a path-valued key (coupling.flow_case) reads
+// the same wherever the run was started. A case that is not a file keeps its own.
+struct ResumeRecord {
+  std::string source, effective;
+};
+ResumeRecord RecordForResume(const LoadedCaseFile& c,
+                             const std::function<std::string(const std::string&)>& effective_at);
 
 // Applies `overrides` and every value of `file` to the fields bound in `schema`, then checks
 // `options.IsValid` (the options those fields belong to). Throws panto::Error naming the file.
