@@ -507,6 +507,16 @@ RunResult RunCase(const Case& c, const std::string& out_dir, bool progress, bool
     result.summary.warnings = m.aero.instantaneous->Warnings();
   }
   RunSummary& summary = result.summary;
+  // A start off the wire is the static equilibrium of the free pantograph, which has no lower
+  // stop: under a net downward lift it can lie metres below the wire, a state no run should
+  // take without saying so.
+  if (!summary.passage.initially_in_contact && !result.series.time_s.empty())
+    summary.warnings.push_back(
+        "the strip starts off the wire: the aerodynamic lift at the start (" +
+        FormatReal(result.series.lift_panhead_n.front()) +
+        " N) and the static uplift add up to a downward pull, and the free pantograph's "
+        "equilibrium puts the strip at a displacement of " +
+        FormatReal(result.series.strip_displacement_m.front()) + " m");
   summary.carbody_info = m.inputs->roof.info;
   summary.inflow_info = m.inputs->inflow.info;
   std::string equivalent_yaml;

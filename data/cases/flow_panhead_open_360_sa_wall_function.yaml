@@ -23,6 +23,10 @@ flow:
   turbulence:
     model: sa_neg
     wall_treatment: wall_function
+    # The mean flow's update takes the eddy viscosity its iteration started with: the first
+    # cells' nu~ comes from the law of the wall, so the extra evaluation gauss_seidel spends on
+    # a wall-resolved layer buys nothing here (docs/design_notes.md, "nu~ beside the mean flow").
+    coupling: jacobi
     freestream_ratio: 3
   freestream:
     velocity_mps: 100.0          # 360 km/h

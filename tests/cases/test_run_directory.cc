@@ -56,6 +56,24 @@ TEST(RunDirectory, ThePhasePortraitStartsPastTheStartUp) {
   fs::remove_all(dir);
 }
 
+// A start off the wire (the lift at the start pulling harder than the static uplift) is the
+// free pantograph's equilibrium, metres below the wire: the run says so in its warnings.
+TEST(RunDirectory, AStartOffTheWireIsWarnedOf) {
+  const std::string quasi = kSource + "/data/cases/open_air_360_quasi_steady.yaml";
+  auto warned = [](const RunResult& r) {
+    return std::any_of(r.summary.warnings.begin(), r.summary.warnings.end(),
+                       [](const std::string& w) { return w.find("the strip starts off the wire") == 0; });
+  };
+  const RunResult pulled = RunCase(
+      LoadCase(quasi, {"run.distance_m=30", "aero.lift_scale=-20", "output.figures=false"}), "");
+  EXPECT_FALSE(pulled.summary.passage.initially_in_contact);
+  EXPECT_TRUE(warned(pulled));
+  const RunResult pressed =
+      RunCase(LoadCase(quasi, {"run.distance_m=30", "output.figures=false"}), "");
+  EXPECT_TRUE(pressed.summary.passage.initially_in_contact);
+  EXPECT_FALSE(warned(pressed));
+}
+
 TEST(RunDirectory, ATunnelRunWritesThePositionTimeDiagramOfItsWaves) {
   const std::string dir = TempDir("tunnel");
   const RunResult r = RunCase(

@@ -213,7 +213,8 @@ TEST(CoupledPassage, BadInputIsRefusedNamingTheKey) {
 
 TEST(CoupledPassage, TheShippedCoupledCasesRunSpalartAllmarasWithTheWallFunction) {
   // The full order's default (issue 28): SA-neg with Spalding's wall function on 8 wall layers
-  // growing by 1.25 from 0.5 mm; the verification's coupled case keeps the laminar section.
+  // growing by 1.25 from 0.5 mm, the mean flow's update on the eddy viscosity of the iteration's
+  // start (jacobi); the verification's coupled case keeps the laminar section.
   for (const char* name : {"coupled_open_360", "coupled_tunnel_360", "coupled_tunnel_360_vibration",
                            "coupled_tunnel_420", "coupled_tunnel_420_vibration"}) {
     const Case c = LoadCase(std::string(PANTO_SOURCE_DIR) + "/data/cases/" + name + ".yaml", {});
@@ -223,6 +224,7 @@ TEST(CoupledPassage, TheShippedCoupledCasesRunSpalartAllmarasWithTheWallFunction
     EXPECT_EQ(f.flow.turbulence.wall_treatment, flow::WallTreatment::kWallFunction) << name;
     EXPECT_EQ(f.mesh.panhead.layers, 8) << name;
     EXPECT_EQ(f.mesh.panhead.layer_growth, 1.25) << name;
+    EXPECT_EQ(f.flow.turbulence.coupling, flow::TurbulenceCoupling::kJacobi) << name;
   }
   const Case verification = LoadCase(CoupledCasePath(), {});
   const auto& cfd =

@@ -67,6 +67,7 @@ TEST(SpalartAllmaras, TheModifiedVorticityIsLimitedContinuously) {
 // times the frozen one, which made the update overshoot into a two-cycle on the flat plate.
 // Checked against one-sided differences of the value either side (the S-bar limiter and r's
 // cap at 10 are kinks, where it must lie between the two), over the boundary layer's range.
+// The derivative is analytic, so it lies between them to round-off.
 TEST(SpalartAllmaras, TheSourceDerivativeIsTheWholeOne) {
   const double rho = 1.3, nu = 1.4e-5;
   auto value = [&](double nt, double omega, double d) {
@@ -92,9 +93,9 @@ TEST(SpalartAllmaras, TheSourceDerivativeIsTheWholeOne) {
       }
   std::printf(
       "SA source derivative over %d points: at most %.1e outside the one-sided "
-      "differences (tolerance 1e-4); the frozen one off by up to %.2f\n",
+      "differences (tolerance 1e-8); the frozen one off by up to %.2f\n",
       points, worst, frozen_off);
-  EXPECT_LT(worst, 1e-4);
+  EXPECT_LT(worst, 1e-8);
 }
 
 // SA-neg below zero: production and destruction both drive nu~ back up (the source is positive
@@ -355,6 +356,56 @@ TEST(SpalartAllmarasSolver, TheWallFunctionSetsTheWallStressAndTheFirstCellsNuTi
       y_plus_max, worst_stress, worst_nt);
   EXPECT_LT(worst_stress, 1e-3);
   EXPECT_LT(worst_nt, 1e-2);
+}
+
+// `flow.turbulence.coupling: jacobi` (the wall-function cases' choice) gives the mean flow's
+// update the eddy viscosity of the iteration's start and saves gauss_seidel's extra residual
+// evaluation: under the wall function both converge each step to the inner tolerance, and to
+// the same state within it.
+TEST(SpalartAllmarasSolver, JacobiSavesAnEvaluationAnIterationAndConvergesToTheSameSteps) {
+  const Channel ch = MakeChannel();
+  struct Result {
+    Eigen::Matrix4Xd u;
+    Eigen::VectorXd nu_tilde;
+    long evaluations = 0;
+    int iterations = 0;
+  };
+  auto run = [&](TurbulenceCoupling coupling) {
+    FlowOptions o = ChannelOptions(TurbulenceModel::kSaNeg);
+    o.turbulence.wall_treatment = WallTreatment::kWallFunction;
+    o.turbulence.coupling = coupling;
+    o.time.inner_solver = InnerSolver::kNewtonKrylov;  // as the panhead's cases
+    o.time.inner_tolerance = 1e-4;
+    FlowSolver s(ch.mesh, o, ch.bcs);
+    s.Initialize(Uniform(kChannelInflow));
+    Result r;
+    const long before = s.residual_evaluations();
+    for (int n = 0; n < 10; ++n) {
+      const StepReport step = s.Step(0.05);
+      EXPECT_FALSE(step.failed);
+      EXPECT_TRUE(step.converged) << "step " << n;
+      r.iterations += step.inner_iterations;
+    }
+    r.evaluations = s.residual_evaluations() - before;
+    r.u = s.conservative();
+    r.nu_tilde = s.nu_tilde();
+    return r;
+  };
+  const Result gs = run(TurbulenceCoupling::kGaussSeidel);
+  const Result jacobi = run(TurbulenceCoupling::kJacobi);
+  const double du = (jacobi.u - gs.u).cwiseAbs().maxCoeff() / gs.u.cwiseAbs().maxCoeff();
+  const double dnt = (jacobi.nu_tilde - gs.nu_tilde).cwiseAbs().maxCoeff() /
+                     gs.nu_tilde.cwiseAbs().maxCoeff();
+  std::printf(
+      "wall-function channel, 10 steps to 1e-4: gauss_seidel %d inner iterations, %ld "
+      "evaluations; jacobi %d, %ld; states differ by %.1e (mean flow) and %.1e (nu~) of their "
+      "largest (tolerance 1e-6)\n",
+      gs.iterations, gs.evaluations, jacobi.iterations, jacobi.evaluations, du, dnt);
+  EXPECT_LT(du, 1e-6);
+  EXPECT_LT(dnt, 1e-6);
+  // One evaluation fewer an inner iteration, less what extra iterations jacobi may take.
+  EXPECT_LT(static_cast<double>(jacobi.evaluations) / jacobi.iterations,
+            static_cast<double>(gs.evaluations) / gs.iterations - 0.5);
 }
 
 // A checkpoint holds nu~ and its history: steps after a restore repeat those after the save

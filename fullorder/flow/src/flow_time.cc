@@ -590,19 +590,24 @@ StepReport FlowSolver::StepDualTime(double dt) {
       nt_ok = TurbulenceUpdate(&report.message);
     }
     if (!nt_ok) return FailStep(iteration, report);
-    if (turbulent) {
+    const bool gauss_seidel =
+        turbulent && options_.turbulence.coupling == TurbulenceCoupling::kGaussSeidel;
+    if (gauss_seidel) {
       // The mean flow's update then starts from the eddy viscosity of the nu~ just updated, a
       // Gauss-Seidel pass over the two equations for one more evaluation. Lagged by an
       // iteration, the two updates chased each other in the wall layer: on the flat plate the
       // mean flow's residual and nu~'s alternated by a factor of three from one iteration to
       // the next and stopped falling (docs/design_notes.md, the wall layer's two-cycles).
+      // Under `jacobi` the update takes the evaluation just made, with the eddy viscosity of
+      // the iteration's start, and the next evaluation takes the new nu~'s.
       ComputeEddyViscosity();
       UnsteadyResidual(u_, t_new, residual_);
     }
     // What the last update starts from, for the guard above (with SA, the residual just
-    // re-evaluated; a norm costs a pass over the cells, so only when the guard reads it).
+    // re-evaluated under gauss_seidel; a norm costs a pass over the cells, so only when the
+    // guard reads it).
     if (jump > 0 && iteration + 1 == options_.time.max_inner)
-      norm_before = turbulent ? UnsteadyNorm(residual_) : norm;
+      norm_before = gauss_seidel ? UnsteadyNorm(residual_) : norm;
     ComputeSpectralRadii();
     if (!RefreshImplicitOperator()) {
       report.message = "flow: the implicit operator is singular at t = " + FormatReal(t_new) + " s";

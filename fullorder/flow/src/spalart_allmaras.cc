@@ -19,6 +19,12 @@ const EnumNames<WallTreatment>& WallTreatmentNames() {
   return names;
 }
 
+const EnumNames<TurbulenceCoupling>& TurbulenceCouplingNames() {
+  static const EnumNames<TurbulenceCoupling> names = {
+      {TurbulenceCoupling::kGaussSeidel, "gauss_seidel"}, {TurbulenceCoupling::kJacobi, "jacobi"}};
+  return names;
+}
+
 bool TurbulenceOptions::IsValid(std::string* error) const {
   if (wall_treatment == WallTreatment::kWallFunction && !active()) {
     if (error)
@@ -50,6 +56,10 @@ void BindKeys(KeySchema& schema, TurbulenceOptions* o, const std::string& prefix
   schema.Choice(prefix + ".wall_treatment", &o->wall_treatment, WallTreatmentNames(),
                 "resolved: nu~ = 0 on walls, first cells at y+ ~ 1; wall_function: Spalding's "
                 "law sets the wall shear and nu~ = kappa u_tau d in the first cells (y+ 1-300)");
+  schema.Choice(prefix + ".coupling", &o->coupling, TurbulenceCouplingNames(),
+                "gauss_seidel: each inner iteration's mean-flow update takes the eddy viscosity "
+                "of the nu~ just updated (one more residual evaluation; converges wall-resolved "
+                "layers); jacobi: that of the iteration's start (enough under the wall function)");
   schema.Real(prefix + ".freestream_ratio", &o->freestream_ratio, "", Range::Positive(),
               "nu~ / nu of the air entering the domain and of the initial field (TMR: 3)");
   schema.Real(prefix + ".prandtl_turbulent", &o->prandtl_turbulent, "", Range::Positive(),
@@ -67,42 +77,83 @@ double EddyViscosity(double rho, double nu_tilde, double nu) {
   return nu_tilde > 0 ? rho * nu_tilde * Fv1(nu_tilde / nu) : 0.0;
 }
 
-double ModifiedVorticity(double nu_tilde, double nu, double omega, double d) {
+namespace {
+// S~ and its derivative with respect to nu~ (through fv1 and fv2).
+struct Vorticity {
+  double value, derivative;
+};
+Vorticity ModifiedVorticityAndDerivative(double nu_tilde, double nu, double omega, double d) {
+  const double inv_kd2 = 1.0 / (kKappa * kKappa * d * d);  // 0 far from every wall (d = inf)
   const double chi = nu_tilde / nu;
-  const double fv2 = 1.0 - chi / (1.0 + chi * Fv1(chi));
-  const double s_bar = nu_tilde * fv2 / (kKappa * kKappa * d * d);
-  if (s_bar >= -kCv2 * omega) return omega + s_bar;
+  const double c3 = chi * chi * chi, cv1_3 = kCv1 * kCv1 * kCv1;
+  const double fv1 = c3 / (c3 + cv1_3);
+  const double dfv1 = 3.0 * chi * chi * cv1_3 / ((c3 + cv1_3) * (c3 + cv1_3));  // d / d chi
+  const double q = 1.0 + chi * fv1;
+  const double fv2 = 1.0 - chi / q;
+  const double dfv2 = -(1.0 - chi * chi * dfv1) / (q * q);  // d / d chi
+  const double s_bar = nu_tilde * fv2 * inv_kd2;
+  const double ds_bar = (fv2 + chi * dfv2) * inv_kd2;
+  if (s_bar >= -kCv2 * omega) return {omega + s_bar, ds_bar};
   // TMR's note (c): below -cv2 Omega, S-bar is replaced by a smooth continuation that takes S~
   // from (1 - cv2) Omega = 0.3 Omega down towards (1 - cv3) Omega = 0.1 Omega, never to zero,
   // so the production never changes sign.
-  return omega + omega * (kCv2 * kCv2 * omega + kCv3 * s_bar) / ((kCv3 - 2 * kCv2) * omega - s_bar);
+  const double num = kCv2 * kCv2 * omega + kCv3 * s_bar;
+  const double den = (kCv3 - 2 * kCv2) * omega - s_bar;
+  return {omega + omega * num / den, omega * (kCv3 * den + num) / (den * den) * ds_bar};
+}
+}  // namespace
+
+double ModifiedVorticity(double nu_tilde, double nu, double omega, double d) {
+  return ModifiedVorticityAndDerivative(nu_tilde, nu, omega, d).value;
 }
 
 namespace {
-// SA's production and destruction for nu~ >= 0, each divided by rho.
+// SA's production and destruction for nu~ >= 0, each divided by rho, and the derivative of
+// their difference with respect to nu~.
 struct PositiveTerms {
-  double production, destruction;
+  double production, destruction, derivative;
 };
 // cw3^6, exact (64), once rather than a pow per cell and per call.
 constexpr double kCw3Pow6 = kCw3 * kCw3 * kCw3 * kCw3 * kCw3 * kCw3;
 PositiveTerms PositiveBranch(double nu_tilde, double nu, double omega, double d) {
+  const double inv_kd2 = 1.0 / (kKappa * kKappa * d * d);
   const double inv_d2 = 1.0 / (d * d);
   const double chi = nu_tilde / nu;
   const double ft2 = kCt3 * std::exp(-kCt4 * chi * chi);
-  const double s_tilde = ModifiedVorticity(nu_tilde, nu, omega, d);
-  double r = 10.0;
-  if (s_tilde > 0) r = std::min(nu_tilde / (s_tilde * kKappa * kKappa * d * d), 10.0);
+  const double dft2 = -2.0 * kCt4 * chi * ft2 / nu;  // d ft2 / d nu~
+
+  const Vorticity s_tilde_terms = ModifiedVorticityAndDerivative(nu_tilde, nu, omega, d);
+  const double s_tilde = s_tilde_terms.value, ds_tilde = s_tilde_terms.derivative;
+
+  double r = 10.0, dr = 0.0;
+  if (s_tilde > 0) {
+    const double r_free = nu_tilde * inv_kd2 / s_tilde;
+    if (r_free < 10.0) {
+      r = r_free;
+      dr = inv_kd2 / s_tilde - r_free * ds_tilde / s_tilde;
+    }
+  }
   // Sixth powers multiplied out and the sixth root as a cube root of a square root: pow was an
-  // eighth of the wall-function panhead's step, for two of these per cell and evaluation.
+  // eighth of the wall-function panhead's step.
   auto sixth = [](double x) {
     const double x3 = x * x * x;
     return x3 * x3;
   };
-  const double g = r + kCw2 * (sixth(r) - r);
-  const double fw = g * std::cbrt(std::sqrt((1.0 + kCw3Pow6) / (sixth(g) + kCw3Pow6)));
+  const double r5 = r * r * r * r * r;
+  const double g = r + kCw2 * (r5 * r - r);
+  const double dg = dr * (1.0 + kCw2 * (6.0 * r5 - 1.0));
+  const double g6 = sixth(g);
+  const double root = std::cbrt(std::sqrt((1.0 + kCw3Pow6) / (g6 + kCw3Pow6)));  // fw / g
+  const double fw = g * root;
+  const double dfw = root * kCw3Pow6 / (g6 + kCw3Pow6) * dg;
+
   const double p = kCb1 * (1.0 - ft2) * s_tilde;                               // P / nu~
+  const double dp = kCb1 * ((1.0 - ft2) * ds_tilde - dft2 * s_tilde);          // d (P / nu~)
   const double dcoef = (kCw1 * fw - kCb1 / (kKappa * kKappa) * ft2) * inv_d2;  // D / nu~^2
-  return {p * nu_tilde, dcoef * nu_tilde * nu_tilde};
+  const double ddcoef = (kCw1 * dfw - kCb1 / (kKappa * kKappa) * dft2) * inv_d2;
+  const double nt2 = nu_tilde * nu_tilde;
+  return {p * nu_tilde, dcoef * nt2,
+          (p + dp * nu_tilde) - (2.0 * dcoef * nu_tilde + ddcoef * nt2)};
 }
 }  // namespace
 
@@ -121,13 +172,13 @@ Source Sources(double rho, double nu_tilde, double nu, double omega, double d) {
   s.production = rho * t.production;
   s.destruction = rho * t.destruction;
   s.value = s.production - s.destruction;
-  // The whole derivative, through S~, fw's r and ft2 as well, by a difference quotient: near a
-  // wall, fw's growth with r makes the destruction's derivative several times its frozen
-  // 2 D / nu~, and an implicit update with the frozen one overshoots there by more than the
-  // update itself, into a two-cycle that never converges (docs/design_notes.md).
-  const double h = 1e-7 * (nu_tilde + nu);
-  const PositiveTerms up = PositiveBranch(nu_tilde + h, nu, omega, d);
-  s.derivative = rho * ((up.production - up.destruction) - (t.production - t.destruction)) / h;
+  // The whole derivative, through S~, fw's r and ft2 as well: near a wall, fw's growth with r
+  // makes the destruction's derivative several times its frozen 2 D / nu~, and an implicit
+  // update with the frozen one overshoots there by more than the update itself, into a
+  // two-cycle that never converges (docs/design_notes.md). Analytic rather than a difference
+  // quotient, which took a second evaluation of every term, a tenth of the wall-function
+  // panhead's step.
+  s.derivative = rho * t.derivative;
   return s;
 }
 

@@ -31,9 +31,18 @@ const EnumNames<TurbulenceModel>& TurbulenceModelNames();
 enum class WallTreatment { kResolved, kWallFunction };
 const EnumNames<WallTreatment>& WallTreatmentNames();
 
+// Which eddy viscosity an inner iteration's mean-flow update takes: `gauss_seidel`, that of the
+// nu~ the same iteration has just updated (one more residual evaluation an iteration; what
+// converges a wall-resolved layer, where the two updates lagged by an iteration chase each
+// other), or `jacobi`, that of the iteration's start (docs/design_notes.md, "nu~ beside the
+// mean flow").
+enum class TurbulenceCoupling { kGaussSeidel, kJacobi };
+const EnumNames<TurbulenceCoupling>& TurbulenceCouplingNames();
+
 struct TurbulenceOptions {
   TurbulenceModel model = TurbulenceModel::kNone;
   WallTreatment wall_treatment = WallTreatment::kResolved;
+  TurbulenceCoupling coupling = TurbulenceCoupling::kGaussSeidel;
   // nu~ of the air entering through far-field and inflow boundaries and of the initial field,
   // as a multiple of the local kinematic viscosity: TMR's 3 (eddy viscosity ratio 0.2105).
   double freestream_ratio = 3.0;   // > 0
