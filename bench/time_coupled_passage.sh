@@ -3,7 +3,7 @@
 # tunnel case at 360 km/h, its flow Spalart-Allmaras with Spalding's wall function on 8 wall
 # layers (7606 cells, flow step 5e-5 s, windows of 1e-4 s, tight IQN-ILS coupling). Target
 # (issue 28): the 800 m passage in under 60 minutes. The laminar section of the earlier
-# timings (7118 cells): --set coupling.flow_case=flow_panhead_tunnel_360.yaml
+# timings (7118 cells): --set coupling.flow_case=data/cases/flow_panhead_tunnel_360.yaml
 #
 # Usage: bash bench/time_coupled_passage.sh [DISTANCE_M [CASE [--set KEY=VALUE]...]]
 #   DISTANCE_M  length of line run (default 800, the whole passage; a shorter run gives the

@@ -37,8 +37,8 @@ esac
 flow_args() {
   [ "$flow" = laminar ] || return 0
   case $1 in
-    coupled_open_360) echo "--set coupling.flow_case=flow_panhead_open_360.yaml" ;;
-    *) echo "--set coupling.flow_case=flow_panhead_tunnel_360.yaml" ;;
+    coupled_open_360) echo "--set coupling.flow_case=$cases/flow_panhead_open_360.yaml" ;;
+    *) echo "--set coupling.flow_case=$cases/flow_panhead_tunnel_360.yaml" ;;
   esac
 }
 mkdir -p "$out"

@@ -13,6 +13,12 @@
 # that trains at 250-420 km/h meet in tunnels of 40-120 m2. 100 m/s (360 km/h) is left out of
 # the forced runs: the checks against the full order run there (docs/rom.md) on passages not
 # used for training (COUPLED_B below, the tunnel's).
+#
+#   FLOW=laminar (the default): the laminar section (flow_panhead_open_360.yaml), the shipped
+#     surrogate's training flow; FLOW=sa_wall_function: the coupled cases' own flow,
+#     Spalart-Allmaras with the wall function (flow_panhead_open_360_sa_wall_function.yaml),
+#     for both the forced runs and the coupled passage. Give each its own OUT_DIR: a finished
+#     run there is kept whatever its flow.
 set -euo pipefail
 build=${1:-build}
 out=${2:-out/campaign}
@@ -21,25 +27,30 @@ speeds=("$@")
 [ ${#speeds[@]} -gt 0 ] || speeds=(70 85 115 140 160)
 panto="$build/apps/panto"
 [ -x "$panto" ] || { echo "train_default_rom.sh: no $panto (build first)" >&2; exit 2; }
+flow=${FLOW:-laminar}
+case $flow in
+  laminar) flow_case=flow_panhead_open_360.yaml ;;
+  sa_wall_function) flow_case=flow_panhead_open_360_sa_wall_function.yaml ;;
+  *) echo "train_default_rom.sh: FLOW=$flow: must be laminar or sa_wall_function" >&2; exit 2 ;;
+esac
 mkdir -p "$out"
 run_one() {
   local u=$1
   "$panto" excite data/campaign/excite_open.yaml -q --out "$out/excite_$u" \
     --set run.speed_mps="$u" --set run.name="excite_open_$u" \
+    --set coupling.flow_case="data/cases/$flow_case" \
     --set "coupling.flow_overrides=[flow.time.threads=1]" > "$out/excite_$u.log" 2>&1
   echo "excite at $u m/s: $(head -1 "$out/excite_$u.log")"
 }
 finished() { [ -f "$1/summary.json" ] && grep -q '"status": "success"' "$1/summary.json"; }
 # The coupled passage (run A of docs/rom.md; run B, its twin with a 0.03 s flow warm-up, is the
-# open-air check: COUPLED_B=1 runs it too). On the laminar section, as the forced campaign's
-# flow (data/campaign/excite_open.yaml) and the shipped surrogate are; the coupled cases' own
-# flow is now Spalart-Allmaras with the wall function.
+# open-air check: COUPLED_B=1 runs it too), on the forced runs' flow (FLOW above).
 coupled() {  # name, warm-up (s)
   local dir="$out/$1"
   if finished "$dir"; then echo "$1: kept ($dir)"; return 0; fi
   "$panto" run data/cases/coupled_open_360.yaml -q --out "$dir" --set run.distance_m=200 \
     --set run.stats_skip_m=80 --set coupling.warmup_s="$2" --set run.name="$1" \
-    --set coupling.flow_case=flow_panhead_open_360.yaml \
+    --set coupling.flow_case="data/cases/$flow_case" \
     --set "coupling.flow_overrides=[flow.time.threads=1]" > "$dir.log" 2>&1
   echo "$1: $(head -1 "$dir.log")"
 }

@@ -34,7 +34,7 @@ coupling:
   max_iterations: 8
   acceleration: iqn_ils
   # The laminar section of the earlier rows of docs/paper_comparison.md:
-  # --set coupling.flow_case=flow_panhead_open_360.yaml
+  # --set coupling.flow_case=data/cases/flow_panhead_open_360.yaml
   flow_case: flow_panhead_open_360_sa_wall_function.yaml
   warmup_s: 0.02
   checkpoint_every: 1000          # windows: every 0.1 s

@@ -40,7 +40,7 @@ coupling:
   acceleration: iqn_ils
   # SA-neg with Spalding's wall function (8 wall layers from 0.5 mm first cells); its inflow is
   # replaced by this run's. The laminar section of the earlier rows of docs/paper_comparison.md:
-  # --set coupling.flow_case=flow_panhead_tunnel_360.yaml
+  # --set coupling.flow_case=data/cases/flow_panhead_tunnel_360.yaml
   flow_case: flow_panhead_tunnel_360_sa_wall_function.yaml
   warmup_s: 0.02
   checkpoint_every: 1000          # windows: every 0.1 s
