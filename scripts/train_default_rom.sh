@@ -18,7 +18,9 @@
 #     surrogate's training flow; FLOW=sa_wall_function: the coupled cases' own flow,
 #     Spalart-Allmaras with the wall function (flow_panhead_open_360_sa_wall_function.yaml),
 #     for both the forced runs and the coupled passage. Give each its own OUT_DIR: a finished
-#     run there is kept whatever its flow.
+#     run there is kept whatever its flow. The fit goes to ROM_OUT: by default the shipped
+#     data/surrogates/default.h5 for the laminar campaign, OUT_DIR/surrogate.h5 for the other,
+#     so that an SA campaign never replaces the shipped surrogate unasked.
 set -euo pipefail
 build=${1:-build}
 out=${2:-out/campaign}
@@ -71,7 +73,8 @@ for dir in "${speeds[@]/#/$out/excite_}" "$out/coupled_open_360_long_a"; do
 done
 snapshots=()
 for u in "${speeds[@]}"; do snapshots+=("$out/excite_$u/snapshots.h5"); done
-rom_out=${ROM_OUT:-data/surrogates/default.h5}
+if [ "$flow" = laminar ]; then rom_out=${ROM_OUT:-data/surrogates/default.h5}
+else rom_out=${ROM_OUT:-$out/surrogate.h5}; fi
 mkdir -p "$(dirname "$rom_out")"
 skips=()
 for u in "${speeds[@]}"; do skips+=(0.02); done  # the multisine's ramp

@@ -61,8 +61,9 @@ TEST(RunDirectory, ThePhasePortraitStartsPastTheStartUp) {
 TEST(RunDirectory, AStartOffTheWireIsWarnedOf) {
   const std::string quasi = kSource + "/data/cases/open_air_360_quasi_steady.yaml";
   auto warned = [](const RunResult& r) {
-    return std::any_of(r.summary.warnings.begin(), r.summary.warnings.end(),
-                       [](const std::string& w) { return w.find("the strip starts off the wire") == 0; });
+    return std::any_of(
+        r.summary.warnings.begin(), r.summary.warnings.end(),
+        [](const std::string& w) { return w.find("the strip starts off the wire") == 0; });
   };
   const RunResult pulled = RunCase(
       LoadCase(quasi, {"run.distance_m=30", "aero.lift_scale=-20", "output.figures=false"}), "");

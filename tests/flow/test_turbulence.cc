@@ -394,8 +394,8 @@ TEST(SpalartAllmarasSolver, JacobiSavesAnEvaluationAnIterationAndConvergesToTheS
   const Result gs = run(TurbulenceCoupling::kGaussSeidel);
   const Result jacobi = run(TurbulenceCoupling::kJacobi);
   const double du = (jacobi.u - gs.u).cwiseAbs().maxCoeff() / gs.u.cwiseAbs().maxCoeff();
-  const double dnt = (jacobi.nu_tilde - gs.nu_tilde).cwiseAbs().maxCoeff() /
-                     gs.nu_tilde.cwiseAbs().maxCoeff();
+  const double dnt =
+      (jacobi.nu_tilde - gs.nu_tilde).cwiseAbs().maxCoeff() / gs.nu_tilde.cwiseAbs().maxCoeff();
   std::printf(
       "wall-function channel, 10 steps to 1e-4: gauss_seidel %d inner iterations, %ld "
       "evaluations; jacobi %d, %ld; states differ by %.1e (mean flow) and %.1e (nu~) of their "

@@ -78,13 +78,13 @@ double EddyViscosity(double rho, double nu_tilde, double nu) {
 }
 
 namespace {
-// S~ and its derivative with respect to nu~ (through fv1 and fv2).
+// S~ and its derivative with respect to nu~ (through fv1 and fv2), from chi = nu~ / nu and
+// 1 / (kappa d)^2, which the caller has (0 far from every wall, d = inf).
 struct Vorticity {
   double value, derivative;
 };
-Vorticity ModifiedVorticityAndDerivative(double nu_tilde, double nu, double omega, double d) {
-  const double inv_kd2 = 1.0 / (kKappa * kKappa * d * d);  // 0 far from every wall (d = inf)
-  const double chi = nu_tilde / nu;
+Vorticity ModifiedVorticityAndDerivative(double nu_tilde, double chi, double omega,
+                                         double inv_kd2) {
   const double c3 = chi * chi * chi, cv1_3 = kCv1 * kCv1 * kCv1;
   const double fv1 = c3 / (c3 + cv1_3);
   const double dfv1 = 3.0 * chi * chi * cv1_3 / ((c3 + cv1_3) * (c3 + cv1_3));  // d / d chi
@@ -104,7 +104,9 @@ Vorticity ModifiedVorticityAndDerivative(double nu_tilde, double nu, double omeg
 }  // namespace
 
 double ModifiedVorticity(double nu_tilde, double nu, double omega, double d) {
-  return ModifiedVorticityAndDerivative(nu_tilde, nu, omega, d).value;
+  return ModifiedVorticityAndDerivative(nu_tilde, nu_tilde / nu, omega,
+                                        1.0 / (kKappa * kKappa * d * d))
+      .value;
 }
 
 namespace {
@@ -122,7 +124,7 @@ PositiveTerms PositiveBranch(double nu_tilde, double nu, double omega, double d)
   const double ft2 = kCt3 * std::exp(-kCt4 * chi * chi);
   const double dft2 = -2.0 * kCt4 * chi * ft2 / nu;  // d ft2 / d nu~
 
-  const Vorticity s_tilde_terms = ModifiedVorticityAndDerivative(nu_tilde, nu, omega, d);
+  const Vorticity s_tilde_terms = ModifiedVorticityAndDerivative(nu_tilde, chi, omega, inv_kd2);
   const double s_tilde = s_tilde_terms.value, ds_tilde = s_tilde_terms.derivative;
 
   double r = 10.0, dr = 0.0;
@@ -152,8 +154,7 @@ PositiveTerms PositiveBranch(double nu_tilde, double nu, double omega, double d)
   const double dcoef = (kCw1 * fw - kCb1 / (kKappa * kKappa) * ft2) * inv_d2;  // D / nu~^2
   const double ddcoef = (kCw1 * dfw - kCb1 / (kKappa * kKappa) * dft2) * inv_d2;
   const double nt2 = nu_tilde * nu_tilde;
-  return {p * nu_tilde, dcoef * nt2,
-          (p + dp * nu_tilde) - (2.0 * dcoef * nu_tilde + ddcoef * nt2)};
+  return {p * nu_tilde, dcoef * nt2, (p + dp * nu_tilde) - (2.0 * dcoef * nu_tilde + ddcoef * nt2)};
 }
 }  // namespace
 
