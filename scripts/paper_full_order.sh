@@ -15,6 +15,7 @@
 #               cases' Spalart-Allmaras with the wall function: the earlier rows of
 #               docs/paper_comparison.md (FLOW=sa_wall_function, the default: the cases as
 #               they are). Give each its own OUT: a run there is kept or resumed as it began.
+#   PANTO=PATH  the panto binary (default build/apps/panto)
 # A full-order run takes hours (bench/time_coupled_passage.sh times one). A case
 # whose OUT/NAME/summary.json says success is not run again; one with a checkpoint is resumed
 # (panto run --resume), so a killed script continues where it stopped.
@@ -24,14 +25,14 @@ out=${1:-$here/out/full_order}
 only=${ONLY:-.}
 jobs=${JOBS:-1}
 flow=${FLOW:-sa_wall_function}
-panto=$here/build/apps/panto
+panto=${PANTO:-$here/build/apps/panto}
 cases=$here/data/cases
-[ -x "$panto" ] || { echo "build first: bash scripts/build.sh" >&2; exit 1; }
-[ "$jobs" = 1 ] || [ "$jobs" = 2 ] || { echo "JOBS=$jobs: must be 1 or 2" >&2; exit 1; }
+[ -x "$panto" ] || { echo "paper_full_order.sh: no $panto (build first: bash scripts/build.sh)" >&2; exit 1; }
+[ "$jobs" = 1 ] || [ "$jobs" = 2 ] || { echo "paper_full_order.sh: JOBS=$jobs: must be 1 or 2" >&2; exit 1; }
 case $flow in
   sa_wall_function) ;;
   laminar) ;;
-  *) echo "FLOW=$flow: must be sa_wall_function or laminar" >&2; exit 1 ;;
+  *) echo "paper_full_order.sh: FLOW=$flow: must be sa_wall_function or laminar" >&2; exit 1 ;;
 esac
 # The extra arguments of a coupled case's run: the laminar section replaces the case's flow.
 flow_args() {

@@ -21,13 +21,14 @@
 #     run there is kept whatever its flow. The fit goes to ROM_OUT: by default the shipped
 #     data/surrogates/default.h5 for the laminar campaign, OUT_DIR/surrogate.h5 for the other,
 #     so that an SA campaign never replaces the shipped surrogate unasked.
+#   PANTO=PATH: the panto binary (default BUILD_DIR/apps/panto).
 set -euo pipefail
 build=${1:-build}
 out=${2:-out/campaign}
 shift 2 || true
 speeds=("$@")
 [ ${#speeds[@]} -gt 0 ] || speeds=(70 85 115 140 160)
-panto="$build/apps/panto"
+panto=${PANTO:-$build/apps/panto}
 [ -x "$panto" ] || { echo "train_default_rom.sh: no $panto (build first)" >&2; exit 2; }
 flow=${FLOW:-laminar}
 case $flow in

@@ -115,6 +115,11 @@ set_tests_properties(cli.flow_resume PROPERTIES LABELS cli ENVIRONMENT "${panto_
 add_test(NAME cli.panhead_states
          COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli/test_panhead_states.sh ${PROJECT_SOURCE_DIR})
 set_tests_properties(cli.panhead_states PROPERTIES LABELS cli)
+# The long-run scripts (paper_full_order.sh, train_default_rom.sh) with a stand-in for panto:
+# the flow each run is given, resume and keep, refusals.
+add_test(NAME cli.campaign_scripts
+         COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli/test_campaign_scripts.sh ${PROJECT_SOURCE_DIR})
+set_tests_properties(cli.campaign_scripts PROPERTIES LABELS cli)
 # The 2-rank MPI sweep (CI installs OpenMPI; the test needs panto built with MPI and mpirun).
 if(PANTO_HAVE_MPI AND MPIEXEC_EXECUTABLE)
   add_test(NAME cli.sweep_mpi
