@@ -23,6 +23,14 @@ Eigen::VectorXd ReadVec(const Hdf5Reader& h5, const std::string& name) {
   return Eigen::Map<const Eigen::VectorXd>(v.data(), static_cast<Eigen::Index>(v.size()));
 }
 
+// A per-body pair (the fixed-size vectors of a point), its size checked before it is stored.
+Eigen::Vector2d ReadPair(const Hdf5Reader& h5, const std::string& path, const std::string& name) {
+  const Eigen::VectorXd v = ReadVec(h5, name);
+  PANTO_CHECK(v.size() == kSurrogateBodies, path, ": ", name, " holds ", v.size(), " values, not ",
+              kSurrogateBodies);
+  return v;
+}
+
 }  // namespace
 
 int SpeedPoint::DominantMode(int body) const {
@@ -62,6 +70,7 @@ void WriteSurrogate(const std::string& path, const Surrogate& s) {
                                    p.shedding_fit_residual, static_cast<double>(p.bagging_failed)});
     WriteVec(h5, g + "/mean_m2", p.mean_m2);
     WriteMatrix(h5, g + "/direct_m2", p.direct_m2);
+    WriteVec(h5, g + "/gap_m2", p.gap_m2);
     WriteMatrix(h5, g + "/lag_m2", p.lag_m2);
     WriteVec(h5, g + "/shedding_omega", p.shedding_omega);
     WriteVec(h5, g + "/shedding_omega_std", p.shedding_omega_std);
@@ -124,15 +133,21 @@ Surrogate ReadSurrogate(const std::string& path) {
     p.runs = static_cast<int>(v[2]);
     p.shedding_fit_residual = v[3];
     p.bagging_failed = static_cast<int>(v[4]);
-    p.mean_m2 = ReadVec(h5, g + "/mean_m2");
-    p.direct_m2 = ReadMatrix(h5, g + "/direct_m2");
+    p.mean_m2 = ReadPair(h5, path, g + "/mean_m2");
+    const Eigen::MatrixXd direct = ReadMatrix(h5, g + "/direct_m2");
+    PANTO_CHECK(direct.rows() == kSurrogateBodies && direct.cols() == kSurrogateInputs, path, ": ",
+                g, "/direct_m2 is ", direct.rows(), " x ", direct.cols(), ", not ",
+                kSurrogateBodies, " x ", kSurrogateInputs);
+    p.direct_m2 = direct;
+    // A surrogate fitted before the gap was an input has none: G = 0.
+    if (h5.Has(g + "/gap_m2")) p.gap_m2 = ReadPair(h5, path, g + "/gap_m2");
     p.lag_m2 = ReadMatrix(h5, g + "/lag_m2");
     p.shedding_omega = ReadVec(h5, g + "/shedding_omega");
     p.shedding_omega_std = ReadVec(h5, g + "/shedding_omega_std");
     p.shedding_amplitude_m2 = ReadComplex(h5, g + "/shedding_amplitude_m2");
-    p.lift_std_m2 = ReadVec(h5, g + "/lift_std_m2");
-    p.motion_explained = ReadVec(h5, g + "/motion_explained");
-    p.residual_std_m2 = ReadVec(h5, g + "/residual_std_m2");
+    p.lift_std_m2 = ReadPair(h5, path, g + "/lift_std_m2");
+    p.motion_explained = ReadPair(h5, path, g + "/motion_explained");
+    p.residual_std_m2 = ReadPair(h5, path, g + "/residual_std_m2");
     if (h5.Has(g + "/slow_frequency_per_m")) {
       p.slow.frequency_per_m = ReadVec(h5, g + "/slow_frequency_per_m");
       p.slow.density = ReadComplex(h5, g + "/slow_density");
@@ -140,13 +155,13 @@ Surrogate ReadSurrogate(const std::string& path) {
           p.slow.density.rows() == 3 && p.slow.density.cols() == p.slow.frequency_per_m.size(),
           path, ": ", g, ": the slow band's density is not 3 x its bins");
     }
-    PANTO_CHECK(p.mean_m2.size() == kSurrogateBodies && p.direct_m2.rows() == kSurrogateBodies &&
-                    p.direct_m2.cols() == kSurrogateInputs &&
-                    p.lag_m2.rows() == (lags ? kSurrogateBodies : p.lag_m2.rows()) &&
-                    p.lag_m2.cols() == kSurrogateInputs * lags &&
-                    p.shedding_amplitude_m2.cols() == p.shedding_omega.size() &&
-                    p.shedding_omega_std.size() == p.shedding_omega.size(),
-                path, ": ", g, ": the point's arrays do not fit together");
+    PANTO_CHECK(
+        p.lag_m2.rows() == (lags ? kSurrogateBodies : p.lag_m2.rows()) &&
+            p.lag_m2.cols() == kSurrogateInputs * lags &&
+            (p.shedding_omega.size() == 0 || p.shedding_amplitude_m2.rows() == kSurrogateBodies) &&
+            p.shedding_amplitude_m2.cols() == p.shedding_omega.size() &&
+            p.shedding_omega_std.size() == p.shedding_omega.size(),
+        path, ": ", g, ": the point's arrays do not fit together");
     PANTO_CHECK(i == 0 || p.air_speed_mps > s.points.back().air_speed_mps, path, ": ", g,
                 ": air speeds not ascending");
     s.points.push_back(std::move(p));
@@ -189,8 +204,9 @@ std::string DescribeSurrogate(const Surrogate& s) {
     out += line;
     std::snprintf(line, sizeof line,
                   "    motion (per rad; strip's, bracket's angle): direct %+.4f %+.4f | %+.4f "
-                  "%+.4f\n",
-                  p.direct_m2(0, 0), p.direct_m2(0, 1), p.direct_m2(1, 0), p.direct_m2(1, 1));
+                  "%+.4f\n    gap (per metre of gap over L): %+.4f | %+.4f\n",
+                  p.direct_m2(0, 0), p.direct_m2(0, 1), p.direct_m2(1, 0), p.direct_m2(1, 1),
+                  p.gap_m2(0), p.gap_m2(1));
     out += line;
     for (int j = 0; j < s.lags(); ++j) {
       std::snprintf(line, sizeof line, "      lag %d: %+.4f %+.4f | %+.4f %+.4f\n", j,

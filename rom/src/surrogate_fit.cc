@@ -46,10 +46,12 @@ std::string Hash(const std::string& text) {
   return buffer;
 }
 
-// One run turned non-dimensional: angles, lift coefficients and metres of air, after skip_s.
+// One run turned non-dimensional: angles, the gap, lift coefficients and metres of air, after
+// skip_s.
 struct Record {
   Eigen::VectorXd air_m;        // s, metres of air / L
   Eigen::MatrixXd angle;        // N x 2: w_i / U
+  Eigen::VectorXd gap;          // N: (z_strip_support - z_bracket) / L
   Eigen::MatrixXd coefficient;  // N x 2: lift_b / q
   double speed = 0, speed_std = 0, density = 0;
 };
@@ -66,7 +68,10 @@ Record MakeRecord(const TrainingData& run, double skip_s, double length_m) {
   Record r;
   r.air_m.resize(n);
   r.angle.resize(n, kSurrogateInputs);
+  r.gap.resize(n);
   r.coefficient.resize(n, kSurrogateBodies);
+  const std::vector<double>& z_strip = s.inputs.at(kPositionNames[0]);
+  const std::vector<double>& z_bracket = s.inputs.at(kPositionNames[1]);
   double sum = 0, sum2 = 0, sum_rho = 0;
   for (Eigen::Index j = 0; j < n; ++j) {
     const size_t i = first + static_cast<size_t>(j);
@@ -76,6 +81,7 @@ Record MakeRecord(const TrainingData& run, double skip_s, double length_m) {
     const double q = 0.5 * rho[i] * u[i] * u[i];
     for (int k = 0; k < kSurrogateInputs; ++k)
       r.angle(j, k) = s.inputs.at(kVelocityNames[k])[i] / u[i];
+    r.gap(j) = (z_strip[i] - z_bracket[i]) / length_m;
     for (int b = 0; b < kSurrogateBodies; ++b)
       r.coefficient(j, b) = s.outputs.at(kLiftNames[b])[i] / q;
     r.air_m(j) = j == 0 ? 0.0
@@ -111,12 +117,13 @@ Eigen::MatrixXd LagStates(const Record& r, const Eigen::VectorXd& beta) {
   return x;
 }
 
-// The regressors [1, a_s, a_b, lag states] of a record.
+// The regressors [1, a_s, a_b, gap, lag states] of a record.
 Eigen::MatrixXd Regressors(const Record& r, const Eigen::VectorXd& beta) {
   const Eigen::Index n = r.air_m.size();
-  Eigen::MatrixXd phi(n, 1 + kSurrogateInputs + kSurrogateInputs * beta.size());
+  Eigen::MatrixXd phi(n, 2 + kSurrogateInputs + kSurrogateInputs * beta.size());
   phi.col(0).setOnes();
   phi.middleCols(1, kSurrogateInputs) = r.angle;
+  phi.col(1 + kSurrogateInputs) = r.gap;
   phi.rightCols(kSurrogateInputs * beta.size()) = LagStates(r, beta);
   return phi;
 }
@@ -143,34 +150,44 @@ Eigen::MatrixXd SheddingColumns(const Record& r, const SheddingBasis& basis) {
 using Points = std::vector<std::vector<const Record*>>;  // the records of each trained speed
 using Bases = std::vector<std::vector<SheddingBasis>>;   // their shedding's modes
 
-// The linear least squares of every record at once for lag rates beta: a mean per trained
-// speed, the motion part's coefficients (shared by every speed: non-dimensional, the air's
-// derivatives of a bluff body barely depend on the speed, and the shedding's noise, a hundred
-// times the motion's lift, leaves too little in one run to resolve a dependence), and each
-// record's shedding modes beside them. Returns per point [mean; D^T; C^T] (rows) and fills, per
-// point and record, what the motion part leaves (the shedding included: the DMD's data) and
-// what the whole fit leaves.
+// The linear least squares of every record at once for lag rates beta: a mean and a gap
+// coefficient per trained speed, the motion part's coefficients (shared by every speed:
+// non-dimensional, the air's derivatives of a bluff body barely depend on the speed, and the
+// shedding's noise, a hundred times the motion's lift, leaves too little in one run to resolve a
+// dependence), and each record's shedding modes beside them. The gap's coefficient is per
+// speed: the SA section's two states answer the gap on different bodies (the strips below
+// 120 m/s, the bracket in its high-lift state above; docs/rom.md), so one shared G fits
+// neither. A point whose runs hold the gap at zero (a coupled passage of the lumped
+// pantograph, whose panhead is one body) gets G = 0 (the least squares' basic solution).
+// Returns per point [mean; D^T; G^T; C^T] (rows) and fills, per point and record, what the
+// motion part leaves (the shedding included: the DMD's data) and what the whole fit leaves.
 std::vector<Eigen::MatrixXd> SolveAll(const Points& points, const Bases& shedding,
                                       const Eigen::VectorXd& beta,
                                       std::vector<std::vector<Eigen::MatrixXd>>* motion_residuals,
                                       std::vector<std::vector<Eigen::MatrixXd>>* residuals) {
   const auto np = static_cast<Eigen::Index>(points.size());
-  const Eigen::Index motion = kSurrogateInputs + kSurrogateInputs * beta.size();
-  Eigen::Index rows = 0, cols = np + motion;
+  // Regressors' columns: 0 the mean, 1..2 the angles, 3 the gap, then the lag states.
+  constexpr Eigen::Index kGapColumn = 1 + kSurrogateInputs;
+  const Eigen::Index lags = kSurrogateInputs * beta.size();
+  const Eigen::Index shared = kSurrogateInputs + lags;  // D and C
+  Eigen::Index rows = 0, cols = 2 * np + shared;
   for (size_t g = 0; g < points.size(); ++g)
     for (size_t k = 0; k < points[g].size(); ++k) {
       rows += points[g][k]->air_m.size();
       if (!shedding[g].empty()) cols += 2 * shedding[g][k].omega.size();
     }
+  // Columns: [the points' means | the points' gaps | D | C | each record's shedding].
   Eigen::MatrixXd phi = Eigen::MatrixXd::Zero(rows, cols), c(rows, kSurrogateBodies);
-  Eigen::Index at = 0, at_extra = np + motion;
+  Eigen::Index at = 0, at_extra = 2 * np + shared;
   for (size_t g = 0; g < points.size(); ++g)
     for (size_t k = 0; k < points[g].size(); ++k) {
       const Record& r = *points[g][k];
-      const Eigen::Index n = r.air_m.size();
+      const Eigen::Index n = r.air_m.size(), gi = static_cast<Eigen::Index>(g);
       const Eigen::MatrixXd reg = Regressors(r, beta);
-      phi.block(at, static_cast<Eigen::Index>(g), n, 1) = reg.col(0);
-      phi.block(at, np, n, motion) = reg.rightCols(motion);
+      phi.block(at, gi, n, 1) = reg.col(0);
+      phi.block(at, np + gi, n, 1) = reg.col(kGapColumn);
+      phi.block(at, 2 * np, n, kSurrogateInputs) = reg.middleCols(1, kSurrogateInputs);
+      phi.block(at, 2 * np + kSurrogateInputs, n, lags) = reg.rightCols(lags);
       if (!shedding[g].empty()) {
         const Eigen::MatrixXd sc = SheddingColumns(r, shedding[g][k]);
         phi.block(at, at_extra, n, sc.cols()) = sc;
@@ -185,22 +202,29 @@ std::vector<Eigen::MatrixXd> SolveAll(const Points& points, const Bases& sheddin
   if (residuals) residuals->assign(points.size(), {});
   at = 0;
   for (size_t g = 0; g < points.size(); ++g) {
-    Eigen::MatrixXd t(1 + motion, kSurrogateBodies);
-    t.row(0) = theta.row(static_cast<Eigen::Index>(g));
-    t.bottomRows(motion) = theta.middleRows(np, motion);
+    const auto gi = static_cast<Eigen::Index>(g);
+    Eigen::MatrixXd t(2 + shared, kSurrogateBodies);  // in the regressors' order
+    t.row(0) = theta.row(gi);
+    t.middleRows(1, kSurrogateInputs) = theta.middleRows(2 * np, kSurrogateInputs);
+    t.row(kGapColumn) = theta.row(np + gi);
+    t.bottomRows(lags) = theta.middleRows(2 * np + kSurrogateInputs, lags);
     out.push_back(t);
     for (const Record* r : points[g]) {
       const Eigen::Index n = r->air_m.size();
       if (motion_residuals)
-        (*motion_residuals)[g].push_back(
-            r->coefficient - phi.block(at, static_cast<Eigen::Index>(g), n, 1) * t.row(0) -
-            phi.block(at, np, n, motion) * t.bottomRows(motion));
+        (*motion_residuals)[g].push_back(r->coefficient - Regressors(*r, beta) * t);
       if (residuals) (*residuals)[g].push_back(r->coefficient - phi.middleRows(at, n) * theta);
       at += n;
     }
   }
   return out;
 }
+
+// The lag rates' bounds, per metre of air: slower than 100 m of air and a lag is a constant over
+// any record; faster than 1/100 m and it is instantaneous (its state follows its input within
+// the sampling), so D and C take it between them, and a lag there only makes the surrogate
+// stiff for the integrator (at 100 m/s of air, a rate of 1e4 per second).
+constexpr double kMinLagRate = 1e-2, kMaxLagRate = 1e2;
 
 // Variable projection over the log lag rates: the residual of the whole linear fit.
 struct LagResidual {
@@ -236,8 +260,8 @@ Eigen::VectorXd FitLagRates(const Points& points, const Bases& shedding,
   ceres::Problem problem;
   problem.AddResidualBlock(cost, nullptr, p.data());
   for (int j = 0; j < lags; ++j) {
-    problem.SetParameterLowerBound(p.data(), j, std::log(1e-2));
-    problem.SetParameterUpperBound(p.data(), j, std::log(1e2));
+    problem.SetParameterLowerBound(p.data(), j, std::log(kMinLagRate));
+    problem.SetParameterUpperBound(p.data(), j, std::log(kMaxLagRate));
   }
   ceres::Solver::Options so;
   so.linear_solver_type = ceres::DENSE_QR;
@@ -416,7 +440,8 @@ std::vector<TrainingData> ReadTrainingData(const std::vector<std::string>& files
       PANTO_CHECK(KnownOutputs().count(name), file, ": output '", name,
                   "' is not one the surrogate knows (it knows lift_ and drag_ of strip_support, "
                   "bracket, panhead, in N)");
-    for (const char* need : {"u_rel_mps", "rho_kgm3", kVelocityNames[0], kVelocityNames[1]})
+    for (const char* need : {"u_rel_mps", "rho_kgm3", kVelocityNames[0], kVelocityNames[1],
+                             kPositionNames[0], kPositionNames[1]})
       PANTO_CHECK(run.set.inputs.count(need), file, ": no input '", need, "'");
     for (const char* need : kLiftNames)
       PANTO_CHECK(run.set.outputs.count(need), file, ": no output '", need, "'");
@@ -518,6 +543,12 @@ Surrogate FitSurrogate(const std::vector<TrainingData>& runs, const FitOptions& 
       rates += (j ? ", " : "") + FormatReal(sur.lag_rates(j));
     say("motion part: " + std::to_string(o.lags) + " lags per input, rates " + rates +
         " per metre of air");
+    for (Eigen::Index j = 0; j < sur.lag_rates.size(); ++j)
+      if (sur.lag_rates(j) > 0.99 * kMaxLagRate)
+        say("warning: lag rate " + FormatReal(sur.lag_rates(j)) +
+            " per metre of air is at its bound: the data see no lag there, and the surrogate "
+            "is stiff for the integrator (--lags " +
+            std::to_string(o.lags - 1) + " fits the same without it)");
   }
   std::vector<std::vector<Eigen::MatrixXd>> motion_res;
   const std::vector<Eigen::MatrixXd> thetas =
@@ -539,6 +570,7 @@ Surrogate FitSurrogate(const std::vector<TrainingData>& runs, const FitOptions& 
     p.density_kgm3 = density;
     p.mean_m2 = theta.row(0).transpose();
     p.direct_m2 = theta.middleRows(1, kSurrogateInputs).transpose();
+    p.gap_m2 = theta.row(1 + kSurrogateInputs).transpose();
     p.lag_m2 = theta.bottomRows(kSurrogateInputs * o.lags).transpose();
     // What the motion part explains, over the point's records together.
     for (int b = 0; b < kSurrogateBodies; ++b) {

@@ -92,6 +92,10 @@ AeroForces SurrogateLoadModel::Forces(const AeroKinematics& k, const InflowState
   double angle[kSurrogateInputs];
   for (int in = 0; in < kSurrogateInputs; ++in)
     angle[in] = k.w_mps[static_cast<int>(kBodies[in])] / u;
+  const double gap =
+      apply_gap_ ? (k.z_m[static_cast<int>(kBodies[0])] - k.z_m[static_cast<int>(kBodies[1])]) /
+                       surrogate_.reference_length_m
+                 : 0.0;
   const double wa = std::sqrt(1.0 - w), wb = std::sqrt(w);
   double shed_a[kSurrogateBodies] = {}, shed_b[kSurrogateBodies] = {};
   if (lag_states) {
@@ -104,7 +108,7 @@ AeroForces SurrogateLoadModel::Forces(const AeroKinematics& k, const InflowState
   }
   for (int body = 0; body < kSurrogateBodies; ++body) {
     auto linear = [&](const SpeedPoint& p) {
-      double c = p.mean_m2(body);
+      double c = p.mean_m2(body) + p.gap_m2(body) * gap;
       for (int in = 0; in < kSurrogateInputs; ++in) {
         c += p.direct_m2(body, in) * angle[in];
         for (int j = 0; j < lags; ++j) {
@@ -164,9 +168,11 @@ std::vector<std::string> SurrogateLoadModel::Warnings() const {
 
 std::array<std::vector<double>, kSurrogateBodies> PredictLifts(const Surrogate& surrogate,
                                                                const SnapshotSet& in) {
-  for (const char* need : {"u_rel_mps", "rho_kgm3", kVelocityNames[0], kVelocityNames[1]})
+  for (const char* need : {"u_rel_mps", "rho_kgm3", kVelocityNames[0], kVelocityNames[1],
+                           kPositionNames[0], kPositionNames[1]})
     PANTO_CHECK(in.inputs.count(need), "rom: the record has no input '", need, "'");
-  const SurrogateLoadModel model(surrogate);
+  SurrogateLoadModel model(surrogate);
+  model.ApplyGap(true);  // the record's own motion, the forced runs' kind (from their start)
   const int lags = surrogate.lags();
   std::vector<double> state(static_cast<size_t>(model.state_size()), 0.0);
   std::array<std::vector<double>, kSurrogateBodies> lifts;
@@ -174,8 +180,10 @@ std::array<std::vector<double>, kSurrogateBodies> PredictLifts(const Surrogate& 
   const auto& rho = in.inputs.at("rho_kgm3");
   auto kinematics = [&](size_t i) {
     AeroKinematics k;
-    for (int b = 0; b < kSurrogateInputs; ++b)
+    for (int b = 0; b < kSurrogateInputs; ++b) {
       k.w_mps[static_cast<int>(kBodies[b])] = in.inputs.at(kVelocityNames[b])[i];
+      k.z_m[static_cast<int>(kBodies[b])] = in.inputs.at(kPositionNames[b])[i];
+    }
     return k;
   };
   auto angle = [&](size_t i, int b) {

@@ -4,7 +4,8 @@
 # and scripts/train_default_rom.sh must pass each coupled case the flow FLOW names (the case's
 # own for sa_wall_function, the laminar section's otherwise), resume a run from its checkpoint,
 # keep a finished one, report a failed one, refuse an unknown FLOW, JOBS or ONLY with one line
-# and a non-zero exit, and send an SA campaign's fit away from the shipped surrogate.
+# and a non-zero exit, and send each flow's fit to its own surrogate (SA, the default:
+# default.h5 with no lag; laminar: laminar.h5 with one).
 # Usage: test_campaign_scripts.sh SOURCE_DIR
 set -euo pipefail
 src=$1
@@ -122,27 +123,40 @@ expect_refusal "train FLOW=rans" "FLOW=rans" env FLOW=rans bash "$train" build "
 # --- train_default_rom.sh (run from the source tree: its case paths are the repository's).
 cd "$src"
 : > "$work/calls"
-FLOW=sa_wall_function bash "$train" build "$work/camp_sa" 80 120 > "$work/camp_sa.txt" 2>&1 ||
+ROM_OUT=$work/camp_sa/surrogate.h5 bash "$train" build "$work/camp_sa" 80 120 > "$work/camp_sa.txt" 2>&1 ||
   { cat "$work/camp_sa.txt"; fail "SA campaign: exit $?"; }
-[ "$(grep -c '^excite .*coupling.flow_case=data/cases/flow_panhead_open_360_sa_wall_function.yaml' "$work/calls")" = 2 ] ||
-  fail "SA campaign: the two forced runs are not on the SA wall-function flow"
+[ "$(grep -c '^excite data/campaign/excite_open_sa.yaml .*coupling.flow_case=data/cases/flow_panhead_open_360_sa_wall_function.yaml' "$work/calls")" = 2 ] ||
+  fail "SA campaign: the two forced runs are not excite_open_sa.yaml on the SA wall-function flow"
 grep -q '^run .*coupled_open_360.yaml.*coupling.flow_case=data/cases/flow_panhead_open_360_sa_wall_function.yaml' \
   "$work/calls" || fail "SA campaign: the coupled passage is not on the SA wall-function flow"
 fit=$(grep '^rom fit ' "$work/calls") || fail "SA campaign: no fit"
-[[ $fit == *"--out $work/camp_sa/surrogate.h5 "* ]] || fail "SA campaign's fit not to OUT_DIR/surrogate.h5: $fit"
+[[ $fit == *"--out $work/camp_sa/surrogate.h5 "* ]] || fail "SA campaign's fit not to ROM_OUT: $fit"
+[[ $fit == *"--lags 0"* ]] || fail "SA campaign's fit is not without lags: $fit"
 [[ $fit == *"$work/camp_sa/excite_80/snapshots.h5 $work/camp_sa/excite_120/snapshots.h5 $work/camp_sa/coupled_open_360_long_a/snapshots.h5"* ]] ||
   fail "SA campaign's fit does not take the three runs: $fit"
 [[ $fit == *"--skip 0.02 0.02 0.8"* ]] || fail "SA campaign's skips: $fit"
-ok "train_default_rom.sh FLOW=sa_wall_function: SA flow throughout, fit to OUT_DIR/surrogate.h5"
+ok "train_default_rom.sh, the default flow: SA throughout, no lag, the fit to ROM_OUT"
 
 : > "$work/calls"
-bash "$train" build "$work/camp_lam" 80 > "$work/camp_lam.txt" 2>&1 || fail "laminar campaign: exit $?"
-grep -q '^excite .*coupling.flow_case=data/cases/flow_panhead_open_360.yaml' "$work/calls" ||
-  fail "laminar campaign: the forced run is not on the laminar section"
-grep -q '^rom fit .*--out data/surrogates/default.h5 ' "$work/calls" ||
-  fail "laminar campaign's fit is not the shipped surrogate's"
+FLOW=laminar bash "$train" build "$work/camp_lam" 80 > "$work/camp_lam.txt" 2>&1 || fail "laminar campaign: exit $?"
+grep -q '^excite data/campaign/excite_open.yaml .*coupling.flow_case=data/cases/flow_panhead_open_360.yaml' "$work/calls" ||
+  fail "laminar campaign: the forced run is not excite_open.yaml on the laminar section"
+for f in data/campaign/excite_open.yaml data/campaign/excite_open_sa.yaml; do
+  [ -f "$f" ] || fail "the campaign names $f, which is not there"
+done
+grep -q '^rom fit .*--out data/surrogates/laminar.h5 .*--lags 1' "$work/calls" ||
+  fail "laminar campaign's fit is not laminar.h5 with one lag"
 : > "$work/calls"
-bash "$train" build "$work/camp_lam" 80 > "$work/camp_lam2.txt" 2>&1 || fail "laminar rerun: exit $?"
+FLOW=laminar bash "$train" build "$work/camp_lam" 80 > "$work/camp_lam2.txt" 2>&1 || fail "laminar rerun: exit $?"
 grep -qE '^(run|excite) ' "$work/calls" && fail "laminar rerun reran a finished run"
-ok "train_default_rom.sh: laminar to the shipped surrogate; finished runs kept"
+ok "train_default_rom.sh FLOW=laminar: to laminar.h5; finished runs kept"
+# Without speeds each flow takes its own list: the SA section's adds 105-125 m/s. The default
+# fit goes to the shipped file (the stand-in writes nothing there).
+: > "$work/calls"
+bash "$train" build "$work/camp_sa_default" > /dev/null 2>&1 || fail "SA default speeds: exit $?"
+speeds=$(grep -o 'run.speed_mps=[0-9]*' "$work/calls" | cut -d= -f2 | sort -n | tr '\n' ' ')
+[ "$speeds" = "70 85 105 110 115 120 125 140 160 " ] || fail "SA campaign's default speeds: $speeds"
+grep -q '^rom fit .*--out data/surrogates/default.h5 ' "$work/calls" ||
+  fail "the default campaign's fit is not the shipped default.h5"
+ok "train_default_rom.sh: each flow its own default speeds"
 echo "all campaign-script checks passed"

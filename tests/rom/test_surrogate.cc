@@ -29,6 +29,7 @@ constexpr double kPi = std::numbers::pi;
 struct Truth {
   double mean[2] = {-0.02, 0.04};
   double direct[2][2] = {{-0.30, 0.10}, {0.05, -0.20}};  // body x input
+  double gap[2] = {-0.15, 0.25};                         // per unit gap (z_s - z_b) / L
   double beta = 0.5;                                     // per metre of air
   double lag[2][2] = {{0.20, -0.05}, {0.02, 0.10}};      // body x input
   double omega[2] = {18.0, 9.5};                         // rad per metre of air
@@ -56,6 +57,15 @@ panto::SnapshotSet SyntheticRun(const Truth& k, double u, double duration, unsig
     for (int line = 0; line < 20; ++line)
       w += 0.5 * std::sqrt(2.0 / 20) * std::cos(2 * kPi * 2.0 * (line + 1) * t + ph[i][line]);
     return w;
+  };
+  auto position = [&](int i, double t) {  // the velocity's integral from 0
+    double z = 0;
+    for (int line = 0; line < 20; ++line) {
+      const double omega = 2 * kPi * 2.0 * (line + 1);
+      z += 0.5 * std::sqrt(2.0 / 20) / omega *
+           (std::sin(omega * t + ph[i][line]) - std::sin(ph[i][line]));
+    }
+    return z;
   };
   panto::SnapshotSet s;
   s.case_name = "synthetic_" + std::to_string(static_cast<int>(u));
@@ -88,7 +98,7 @@ panto::SnapshotSet SyntheticRun(const Truth& k, double u, double duration, unsig
     const double slow_part[2] = {ou[0], 0.5 * ou[0] + ou[1]};
     double lift[2];
     for (int b = 0; b < 2; ++b) {
-      double c = k.mean[b] + slow_part[b];
+      double c = k.mean[b] + slow_part[b] + k.gap[b] * (position(0, t) - position(1, t));
       for (int i = 0; i < 2; ++i) c += k.direct[b][i] * velocity(i, t) / u + k.lag[b][i] * x[i];
       for (int mode = 0; mode < 2; ++mode)
         c += 2 * std::real(k.amplitude[b][mode] *
@@ -99,9 +109,9 @@ panto::SnapshotSet SyntheticRun(const Truth& k, double u, double duration, unsig
              {{"u_rel_mps", u},
               {"p_pa", 101325},
               {"rho_kgm3", rho},
-              {"z_strip_support_m", 0},
+              {"z_strip_support_m", position(0, t)},
               {"w_strip_support_mps", velocity(0, t)},
-              {"z_bracket_m", 0},
+              {"z_bracket_m", position(1, t)},
               {"w_bracket_mps", velocity(1, t)},
               {"z_roof_m", 0},
               {"w_roof_mps", 0}},
@@ -141,6 +151,7 @@ TEST(Surrogate, RecoversAKnownInputOutputSystemOnCleanData) {
   for (const auto& p : s.points) {
     for (int b = 0; b < 2; ++b) {
       EXPECT_NEAR(p.mean_m2(b), k.mean[b], 1e-5) << "body " << b << " at " << p.air_speed_mps;
+      EXPECT_NEAR(p.gap_m2(b), k.gap[b], 2e-3) << "body " << b;
       for (int i = 0; i < 2; ++i) {
         EXPECT_NEAR(p.direct_m2(b, i), k.direct[b][i], 2e-3) << b << i;
         EXPECT_NEAR(p.lag_m2(b, i), k.lag[b][i], 2e-3) << b << i;
@@ -219,6 +230,33 @@ TEST(Surrogate, InterpolatesBetweenSpeedsAndWarnsOutsideTheirRange) {
   EXPECT_NE(model.Warnings()[0].find("30 m/s above"), std::string::npos) << model.Warnings()[0];
 }
 
+TEST(Surrogate, TheGapMovesARecordsLiftsButNotACoupledPantographs) {
+  // At a trained speed, at rest but for the strips 10 mm above the bracket. Driven by a record
+  // (ApplyGap, as PredictLifts does) each body's lift is q (cbar_b + G_b g), and the bodies moved
+  // together (the lumped panhead) change nothing; as a load model the gap term is left out.
+  const Surrogate s = FitKnown(0.0);
+  panto::rom::SurrogateLoadModel model(s);
+  panto::InflowState air;
+  air.u_rel_mps = s.points[0].air_speed_mps;
+  const double q = air.DynamicPressure();
+  panto::AeroKinematics apart, together;
+  apart.z_m[static_cast<int>(panto::AeroBody::kStripSupport)] = 0.01;
+  together.z_m[static_cast<int>(panto::AeroBody::kStripSupport)] = 0.01;
+  together.z_m[static_cast<int>(panto::AeroBody::kBracket)] = 0.01;
+  const panto::AeroBody bodies[2] = {panto::AeroBody::kStripSupport, panto::AeroBody::kBracket};
+  const panto::AeroForces at_rest = model.Evaluate(0, 0, {}, air);
+  const panto::AeroForces coupled = model.Evaluate(0, 0, apart, air);
+  model.ApplyGap(true);
+  const panto::AeroForces f_apart = model.Evaluate(0, 0, apart, air),
+                          f_together = model.Evaluate(0, 0, together, air);
+  for (int b = 0; b < 2; ++b) {
+    EXPECT_NEAR(f_apart[bodies[b]] - at_rest[bodies[b]], q * s.points[0].gap_m2(b) * 0.01, 1e-9 * q)
+        << b;
+    EXPECT_NEAR(f_together[bodies[b]], at_rest[bodies[b]], 1e-12 * q) << b;
+    EXPECT_EQ(coupled[bodies[b]], at_rest[bodies[b]]) << b;
+  }
+}
+
 TEST(Surrogate, FileRoundTripIsBitForBit) {
   const Truth truth;
   panto::rom::FitOptions o = KnownOptions();
@@ -238,6 +276,8 @@ TEST(Surrogate, FileRoundTripIsBitForBit) {
     EXPECT_EQ(a.air_speed_mps, b.air_speed_mps);
     EXPECT_EQ(a.mean_m2, b.mean_m2);
     EXPECT_EQ(a.direct_m2, b.direct_m2);
+    EXPECT_NE(a.gap_m2.norm(), 0.0);
+    EXPECT_EQ(a.gap_m2, b.gap_m2);
     EXPECT_EQ(a.lag_m2, b.lag_m2);
     EXPECT_EQ(a.shedding_omega, b.shedding_omega);
     EXPECT_EQ(a.shedding_omega_std, b.shedding_omega_std);
@@ -347,14 +387,24 @@ TEST(Surrogate, ImportedCsvTrainsLikeTheSnapshotItCameFrom) {
   for (const char* name : {"lift_strip_support_n", "lift_bracket_n"})
     t.Add(name, s.outputs.at(name));
   const std::string csv = (fs::temp_directory_path() / "panto_import.csv").string();
+  const Surrogate a = panto::rom::FitSurrogate({{"direct", s}}, KnownOptions());
+  // Without positions the importer integrates the velocities (the trapezoidal rule): the gap
+  // it gives is 1e-5 of the exact one off, and the fit follows.
+  panto::WriteCsvAtomic(csv, t);
+  const panto::SnapshotSet integrated = panto::rom::ImportSnapshotCsv(csv, "integrated");
+  ASSERT_EQ(integrated.size(), s.size());
+  const Surrogate c = panto::rom::FitSurrogate({{"integrated", integrated}}, KnownOptions());
+  EXPECT_NEAR(a.lag_rates(0), c.lag_rates(0), 1e-4 * a.lag_rates(0));
+  EXPECT_NEAR(a.points[0].gap_m2(0), c.points[0].gap_m2(0), 1e-4 * std::abs(k.gap[0]));
+  // With them, the CSV keeps ten significant digits: the fits agree to about that.
+  for (const char* name : {"z_strip_support_m", "z_bracket_m"}) t.Add(name, s.inputs.at(name));
   panto::WriteCsvAtomic(csv, t);
   const panto::SnapshotSet imported = panto::rom::ImportSnapshotCsv(csv, "imported");
   ASSERT_EQ(imported.size(), s.size());
-  const Surrogate a = panto::rom::FitSurrogate({{"direct", s}}, KnownOptions());
   const Surrogate b = panto::rom::FitSurrogate({{"imported", imported}}, KnownOptions());
-  // The CSV keeps ten significant digits: the fits agree to about that.
   EXPECT_NEAR(a.lag_rates(0), b.lag_rates(0), 1e-6 * a.lag_rates(0));
   EXPECT_NEAR(a.points[0].mean_m2(0), b.points[0].mean_m2(0), 1e-8);
+  EXPECT_NEAR(a.points[0].gap_m2(0), b.points[0].gap_m2(0), 1e-6 * std::abs(k.gap[0]));
   t.Add("yaw_rad", std::vector<double>(t.rows(), 0.0));
   panto::WriteCsvAtomic(csv, t);
   EXPECT_THROW(panto::rom::ImportSnapshotCsv(csv, "bad"), panto::Error);

@@ -5,9 +5,10 @@
 // Non-dimensional, so that one model serves any air speed and density in its range: the lift
 // of body b is the dynamic pressure q = rho U^2 / 2 times a coefficient c_b (m^2), time is
 // measured in metres of air passed, s = integral U dt / L (L = reference_length_m), and the
-// motion enters as the angle it gives the air, a_i = w_i / U (rad):
+// motion enters as the angle it gives the air, a_i = w_i / U (rad), and as the gap between the
+// strips and the bracket, g = (z_strip_support - z_bracket) / L:
 //
-//   c_b(s) = cbar_b + sum_i D_bi a_i + sum_ij C_bij x_ij + shedding_b(s),
+//   c_b(s) = cbar_b + sum_i D_bi a_i + G_b g + sum_ij C_bij x_ij + shedding_b(s),
 //   dx_ij/ds = beta_j (a_i - x_ij)           (lags, beta_j > 0: stable by construction)
 //   shedding_b(s) = sum_k 2 Re(A_bk exp(i omega_k s)) + slow_b(s)
 //
@@ -15,9 +16,13 @@
 // stationary Gaussian realisation slow_b of the measured cross spectra (panto/rom/slow_band.h).
 //
 // The motion part is the air's stiffness and damping on the panhead (Roger's rational form
-// with lag states, the unsteady aerodynamics of flutter analysis); the lag rates beta_j are
+// with lag states, the unsteady aerodynamics of flutter analysis) and the gap's static
+// interference (the strips' lift changes with their height over the bracket: a forced run
+// that moves the two bodies apart by 30 mm shifts the strips' mean lift by 100 N, which
+// without G lands in the slow band and the mean); the lag rates beta_j are
 // shared by every body and speed and fitted with Ceres by variable projection, the
-// coefficients (cbar, D, C) are linear least squares per trained speed. The shedding part is
+// coefficients linear least squares: cbar and G per trained speed, D and C shared by every
+// speed (non-dimensional, so nearly speed-independent). The shedding part is
 // the flow's own unsteadiness: optimized DMD (panto/rom/dmd.h, Ceres, stable bound) of what
 // the motion part leaves, in metres of air, bagged for each frequency's standard deviation;
 // each mode is then kept at its record-mean amplitude (a stationary flow neither grows nor
@@ -63,6 +68,7 @@ struct SpeedPoint {
   int runs = 0;
   Eigen::Vector2d mean_m2 = Eigen::Vector2d::Zero();    // cbar_b
   Eigen::Matrix2d direct_m2 = Eigen::Matrix2d::Zero();  // D (body x input), m^2 per rad
+  Eigen::Vector2d gap_m2 = Eigen::Vector2d::Zero();     // G_b, m^2 per unit gap g
   Eigen::MatrixXd lag_m2;                               // C: 2 x (2 lags), input-major
   Eigen::VectorXd shedding_omega;                       // K, rad per metre of air
   Eigen::VectorXd shedding_omega_std;                   // K, the bagged spread
@@ -146,7 +152,11 @@ Surrogate ReadSurrogate(const std::string& path);
 std::string DescribeSurrogate(const Surrogate& s);
 
 // The surrogate as a load model (run.aero_model: rom): state = the lag states (input-major),
-// then the metres of air passed.
+// then the metres of air passed. Coupled to a pantograph it leaves the gap term out (G g):
+// the lumped panhead is one body (g = 0), and the articulated pantograph's strips move
+// centimetres over its bracket as the frame turns, far outside the few millimetres the forced
+// runs identified G on, where G fed back into the linkage and threw its closed loop off
+// (docs/rom.md). PredictLifts, driven by a record's own motion, applies it.
 class SurrogateLoadModel final : public AeroLoadModel {
  public:
   // Each point's slow-band realisation: made from the surrogate (its slow_seed), or shared
@@ -165,6 +175,8 @@ class SurrogateLoadModel final : public AeroLoadModel {
                                double* state_rate) const override;
   std::vector<std::string> Warnings() const override;
   const Surrogate& surrogate() const { return surrogate_; }
+  // Whether the lifts take the gap term G g (off as a load model; PredictLifts turns it on).
+  void ApplyGap(bool on) { apply_gap_ = on; }
 
  private:
   // The lower neighbour among the trained points and the weight of the upper one.
@@ -175,6 +187,7 @@ class SurrogateLoadModel final : public AeroLoadModel {
   Surrogate surrogate_;
   std::shared_ptr<const Realisation> slow_;       // empty series without a slow band
   mutable double below_mps_ = 0, above_mps_ = 0;  // the farthest excursions out of range
+  bool apply_gap_ = false;
 };
 
 // The lifts the surrogate gives along a recorded input history (a forced-motion run's
