@@ -12,7 +12,7 @@
 # is also timed at the looser tolerances in LOOSE (rel_tol/abs_tol pairs), with how far its
 # contact-force and displacement statistics move from the case's own 1e-8/1e-10.
 #
-# Usage: bash bench/time_rom_passage.sh [ROUNDS [CAMPAIGN_DIR]]
+# Usage: bash bench/time_rom_passage.sh [ROUNDS [CAMPAIGN_DIR]]   (LAGS=1 for a laminar campaign)
 #        LOOSE="1e-6/1e-8 1e-4/1e-8" bash bench/time_rom_passage.sh   (the default LOOSE)
 set -eu
 here=$(cd "$(dirname "$0")/.." && pwd)
@@ -25,7 +25,7 @@ trap 'rm -rf "$out"' EXIT
 loose=${LOOSE:-1e-6/1e-8 1e-4/1e-8}
 variants="rom quasi_steady"
 for tol in $loose; do variants+=" rom@$tol"; done
-for r in $(seq 1 "$rounds"); do
+for _ in $(seq 1 "$rounds"); do
   for variant in $variants; do
     model=${variant%@*}
     tolerances=()
@@ -36,7 +36,7 @@ for r in $(seq 1 "$rounds"); do
     dir="$out/${variant//[@\/]/_}"
     start=$(date +%s.%N)
     "$panto" run "$here/data/cases/coupled_tunnel_360.yaml" --quiet --out "$dir" \
-      --set run.aero_model=$model --set output.figures=false "${tolerances[@]}" >/dev/null 2>&1
+      --set run.aero_model="$model" --set output.figures=false "${tolerances[@]}" >/dev/null 2>&1
     end=$(date +%s.%N)
     python3 - "$dir/summary.json" "$start" "$end" "$variant" >>"$out/rows" <<'PY'
 import json, sys
@@ -48,6 +48,7 @@ print(sys.argv[4], s["wall_time_s"], float(sys.argv[3]) - float(sys.argv[2]),
 PY
   done
 done
+# shellcheck disable=SC2086  # the variants are whole words
 python3 - "$out/rows" $variants <<'PY'
 import statistics, sys
 rows = [l.split() for l in open(sys.argv[1])]
@@ -68,16 +69,18 @@ print(f"full order's 35 min / surrogate's passage: {35 * 60 / rom:.3g} (target >
 PY
 if [ -n "$campaign" ]; then
   # The default surrogate's fit (scripts/train_default_rom.sh): the forced runs and, when the
-  # campaign holds it, the coupled passage with its first 0.8 s left out.
+  # campaign holds it, the coupled passage with its first 0.8 s left out; no lag (LAGS=1 for
+  # a laminar campaign, as FLOW=laminar fits it).
   files=("$campaign"/excite_*/snapshots.h5)
   skips=()
-  for f in "${files[@]}"; do skips+=(0.02); done
+  for _ in "${files[@]}"; do skips+=(0.02); done
   if [ -f "$campaign/coupled_open_360_long_a/snapshots.h5" ]; then
     files+=("$campaign/coupled_open_360_long_a/snapshots.h5")
     skips+=(0.8)
   fi
   start=$(date +%s.%N)
-  "$panto" rom fit "${files[@]}" --skip "${skips[@]}" --out "$out/fit.h5" >/dev/null 2>&1
+  "$panto" rom fit "${files[@]}" --skip "${skips[@]}" --lags "${LAGS:-0}" --out "$out/fit.h5" \
+    >/dev/null 2>&1
   end=$(date +%s.%N)
   python3 -c "print(f'panto rom fit of ${#files[@]} runs: {$end - $start:.1f} s (target < 60 s)')"
 fi
