@@ -211,8 +211,11 @@ std::vector<Eigen::MatrixXd> SolveAll(const Points& points, const Bases& sheddin
     out.push_back(t);
     for (const Record* r : points[g]) {
       const Eigen::Index n = r->air_m.size();
-      if (motion_residuals)
-        (*motion_residuals)[g].push_back(r->coefficient - Regressors(*r, beta) * t);
+      if (motion_residuals)  // the mean, gap and motion columns of phi, without the shedding's
+        (*motion_residuals)[g].push_back(r->coefficient - phi.block(at, gi, n, 1) * t.row(0) -
+                                         phi.block(at, np + gi, n, 1) * t.row(kGapColumn) -
+                                         phi.block(at, 2 * np, n, shared) *
+                                             theta.middleRows(2 * np, shared));
       if (residuals) (*residuals)[g].push_back(r->coefficient - phi.middleRows(at, n) * theta);
       at += n;
     }
@@ -440,8 +443,7 @@ std::vector<TrainingData> ReadTrainingData(const std::vector<std::string>& files
       PANTO_CHECK(KnownOutputs().count(name), file, ": output '", name,
                   "' is not one the surrogate knows (it knows lift_ and drag_ of strip_support, "
                   "bracket, panhead, in N)");
-    for (const char* need : {"u_rel_mps", "rho_kgm3", kVelocityNames[0], kVelocityNames[1],
-                             kPositionNames[0], kPositionNames[1]})
+    for (const char* need : kRequiredInputs)
       PANTO_CHECK(run.set.inputs.count(need), file, ": no input '", need, "'");
     for (const char* need : kLiftNames)
       PANTO_CHECK(run.set.outputs.count(need), file, ": no output '", need, "'");

@@ -168,8 +168,7 @@ std::vector<std::string> SurrogateLoadModel::Warnings() const {
 
 std::array<std::vector<double>, kSurrogateBodies> PredictLifts(const Surrogate& surrogate,
                                                                const SnapshotSet& in) {
-  for (const char* need : {"u_rel_mps", "rho_kgm3", kVelocityNames[0], kVelocityNames[1],
-                           kPositionNames[0], kPositionNames[1]})
+  for (const char* need : kRequiredInputs)
     PANTO_CHECK(in.inputs.count(need), "rom: the record has no input '", need, "'");
   SurrogateLoadModel model(surrogate);
   model.ApplyGap(true);  // the record's own motion, the forced runs' kind (from their start)
@@ -178,17 +177,19 @@ std::array<std::vector<double>, kSurrogateBodies> PredictLifts(const Surrogate& 
   std::array<std::vector<double>, kSurrogateBodies> lifts;
   const auto& u = in.inputs.at("u_rel_mps");
   const auto& rho = in.inputs.at("rho_kgm3");
+  const std::vector<double>* w[kSurrogateInputs] = {&in.inputs.at(kVelocityNames[0]),
+                                                    &in.inputs.at(kVelocityNames[1])};
+  const std::vector<double>* z[kSurrogateInputs] = {&in.inputs.at(kPositionNames[0]),
+                                                    &in.inputs.at(kPositionNames[1])};
   auto kinematics = [&](size_t i) {
     AeroKinematics k;
     for (int b = 0; b < kSurrogateInputs; ++b) {
-      k.w_mps[static_cast<int>(kBodies[b])] = in.inputs.at(kVelocityNames[b])[i];
-      k.z_m[static_cast<int>(kBodies[b])] = in.inputs.at(kPositionNames[b])[i];
+      k.w_mps[static_cast<int>(kBodies[b])] = (*w[b])[i];
+      k.z_m[static_cast<int>(kBodies[b])] = (*z[b])[i];
     }
     return k;
   };
-  auto angle = [&](size_t i, int b) {
-    return u[i] >= kSlowestAirMps ? in.inputs.at(kVelocityNames[b])[i] / u[i] : 0.0;
-  };
+  auto angle = [&](size_t i, int b) { return u[i] >= kSlowestAirMps ? (*w[b])[i] / u[i] : 0.0; };
   std::vector<double> rate(state.size());
   for (size_t i = 0; i < in.size(); ++i) {
     if (i > 0) {
