@@ -374,6 +374,16 @@ TEST(Surrogate, RefusesSnapshotsWithNamesItDoesNotKnow) {
   s.outputs.erase("lift_bracket_n");
   panto::WriteSnapshots(path, s);
   EXPECT_THROW(panto::rom::ReadTrainingData({path}), panto::Error);
+  // The positions give the gap: a record without them is refused, naming the input.
+  s = SyntheticRun(k, 100, 0.02, 1, 0);
+  s.inputs.erase("z_bracket_m");
+  panto::WriteSnapshots(path, s);
+  try {
+    panto::rom::ReadTrainingData({path});
+    FAIL() << "a record without the bracket's position was accepted";
+  } catch (const panto::Error& e) {
+    EXPECT_NE(std::string(e.what()).find("no input 'z_bracket_m'"), std::string::npos) << e.what();
+  }
   fs::remove(path);
 }
 
